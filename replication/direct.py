@@ -1,0 +1,111 @@
+"""Independent tests of the Theorem 2 claims by direct vectorization (Kronecker products).
+
+The thesis reduces Theorem 1's equations to X Σ = Ψ through a chain of substitutions
+(A = (E − Ē) A_u, post-multiplication by S = [L⁺, I − L⁺L], …).  This module does not
+use any of that: it writes the equations themselves as one linear system in the
+unknown observer matrices and solves it with ``numpy.linalg.lstsq``.  With T = J − N M
+(3.33) and (3.19)/(6.18), equation (3.16)/(6.16) becomes linear:
+
+    N P E + J C − P A = N (P E + M C) + T C − P A = N L + T C − P A.
+
+So the unknowns (N, T, M, P[, J_d]) satisfy, in the descriptor coordinates,
+
+    N L + T C − P A = 0,   P E + M C − L = 0   [,  J_d C − P A_d = 0  (Ch. 3)].
+
+The solution set is an affine space; its N22 block (rows and columns r̃: of N) is the
+family of attainable N22.  For p − r̃ = 1 the existence of a Hurwitz member is then
+decided directly (a scalar affine function is either constant or takes every value).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import linalg
+
+
+@dataclass(frozen=True)
+class DirectSolution:
+    solvable: bool
+    residual: float  # least-squares residual of the stacked equations (0 when solvable)
+    N0: np.ndarray  # N of a particular solution
+    N22_directions: list  # basis of the directions in which N22 can move
+    scale: float
+
+    def hurwitz_n22_exists(self, r_tilde: int) -> bool | None:
+        """True/False when p − r̃ = 1 (decided directly), None otherwise."""
+        k = self.N0.shape[0] - r_tilde
+        if not self.solvable:
+            return False
+        if k == 0:
+            return True
+        if k > 1:
+            return None
+        if any(np.max(np.abs(B)) > 1e-9 * self.scale for B in self.N22_directions):
+            return True
+        return float(self.N0[r_tilde:, r_tilde:][0, 0]) < -1e-9 * self.scale
+
+
+def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], r_tilde: int) -> DirectSolution:
+    """Solve Σ_j X_{u_j} Y_j = R for each equation (list of (terms, R)), terms = [(name, Y)].
+
+    Unknowns are p-row matrices; vec is column-major.  Returns solvability, the
+    particular N and the null-space directions of its N22 block.
+    """
+    names = list(unknown_shapes)
+    offs, o = {}, 0
+    for nm in names:
+        offs[nm] = o
+        o += int(np.prod(unknown_shapes[nm]))
+    rows, rhs = [], []
+    for terms, R in equations:
+        R = np.asarray(R, dtype=float)
+        block = np.zeros((R.size, o))
+        for nm, Y in terms:
+            Y = np.asarray(Y, dtype=float)
+            c = unknown_shapes[nm][1]
+            block[:, offs[nm]:offs[nm] + p * c] += np.kron(Y.T, np.eye(p))
+        rows.append(block)
+        rhs.append(R.reshape(-1, order="F"))
+    Amat = np.vstack(rows)
+    b = np.concatenate(rhs)
+    sol, *_ = np.linalg.lstsq(Amat, b, rcond=None)
+    scale = max(1.0, np.linalg.norm(Amat, 2), np.linalg.norm(b))
+    res = float(np.max(np.abs(Amat @ sol - b))) if b.size else 0.0
+    solvable = res <= 1e-9 * scale
+    d = linalg.rank_decision(Amat)
+    _, _, Vt = np.linalg.svd(Amat)
+    null = Vt[d.rank:]
+    pN = unknown_shapes["N"]
+
+    def N_of(v):
+        return v[offs["N"]:offs["N"] + pN[0] * pN[1]].reshape(pN, order="F")
+
+    dirs = [N_of(v)[r_tilde:, r_tilde:] for v in null]
+    return DirectSolution(solvable, res, N_of(sol), dirs, scale)
+
+
+def neutral_direct(sys, r_tilde: int) -> DirectSolution:
+    """Ch. 3: N L + T C − P A = 0, J_d C − P A_d = 0, P E + M C − L = 0 in the form (3.5)."""
+    n, r, p = sys.n, sys.r, sys.p
+    Z = np.zeros
+    E = np.hstack([sys.E, Z((n, n))])
+    A = np.hstack([sys.A, Z((n, n))])
+    Ad = np.hstack([sys.Ad, sys.F])
+    C = np.hstack([sys.C, Z((r, n))])
+    L = np.hstack([sys.L, Z((p, n))])
+    shapes = {"N": (p, p), "T": (p, r), "M": (p, r), "P": (p, n), "Jd": (p, r)}
+    eqs = [([("N", L), ("T", C), ("P", -A)], Z((p, 2 * n))),
+           ([("Jd", C), ("P", -Ad)], Z((p, 2 * n))),
+           ([("P", E), ("M", C)], L)]
+    return solve_direct(p, eqs, shapes, r_tilde)
+
+
+def descriptor_direct(sys, r_tilde: int) -> DirectSolution:
+    """Ch. 6: N L + T C − P A = 0, P E + M C − L = 0."""
+    N_, r, p, n = sys.N, sys.r, sys.p, sys.n
+    shapes = {"N": (p, p), "T": (p, r), "M": (p, r), "P": (p, n)}
+    eqs = [([("N", sys.L), ("T", sys.C), ("P", -sys.A)], np.zeros((p, N_))),
+           ([("P", sys.E), ("M", sys.C)], sys.L)]
+    return solve_direct(p, eqs, shapes, r_tilde)

@@ -1,0 +1,6 @@
+"""The thesis' worked examples, one module each: data → design → simulations → claims."""
+
+#: chapter id -> module with run() -> ChapterResult
+CHAPTERS = {
+    "ch3": "replication.examples.ch3_neutral",
+}

@@ -1,0 +1,254 @@
+"""§3.4: the 2nd-order neutral-delay example — thesis data → design → simulations →
+recomputed quantities for every printed claim.
+
+Beyond the thesis (which simulates only the error equation) the plant (3.1) itself is
+simulated with the observer (3.2), with a declared delay, input and initial function.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .. import direct, random_systems
+from ..claims import Recomputed, fmt_num
+from ..observers import neutral
+from ..simulate.neutral_dde import difference_operator_radius, simulate_neutral
+from ..simulate.sliding import simulate_sliding
+from ..systems import NeutralSystem
+from ._common import Assumption, ChapterResult, FigureSpec, campaign_line, matrix_claim
+
+#: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
+DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
+            B=[[1], [1]], C=[[1, 0]], L=[[1, 0], [1, 1]])
+GAMMA1 = 0.3  # Γ1 = −0.3 (§3.4, p. 79)
+PRINTED_P = np.array([[1.0, 1.0], [0.0, 0.0]])  # as printed (claim ch3.P), used to test it against (3.16)–(3.19)
+
+# Choices the thesis leaves open (see ASSUMPTIONS)
+E0 = np.array([1.0, 1.0])  # initial error (e_y(0), e_1(0)) of Fig. 3.1
+T_END = 10.0
+H_STEP = 1e-3
+TAU = 1.0
+PHI = np.array([1.0, 0.5])  # constant initial function on [−τ, 0]
+CAMPAIGN_SEED, CAMPAIGN_SIZE = 2008, 200
+
+
+def u(t):
+    return np.array([np.sin(t)])
+
+
+ASSUMPTIONS = [
+    Assumption("ch3.Au", "A_u = [Ã 0; 0 0] in A = (E − Ē) A_u (3.26).",
+               "(3.26) fixes only the first n rows of A_u (they equal A); the others never enter, because C, Ē and L "
+               "vanish on the second block of x = [x̃; x̃'] (checked in tests: random lower rows give the same design)."),
+    Assumption("ch3.pinv", "L⁺ and Σ⁺ are Moore–Penrose inverses.",
+               "The thesis says only 'generalized matrix inverse'. With Z1 = Z2 = 0 the particular solution, hence "
+               "F11…F22, G1, G2 and the gains, depend on that choice; N22's attainable spectrum does not.",
+               ("ch3.F22", "ch3.G2", "ch3.F21", "ch3.G1", "ch3.N21", "ch3.N11", "ch3.N12", "ch3.M", "ch3.T",
+                "ch3.Jd", "ch3.P", "ch3.J", "ch3.H", "ch3.N")),
+    Assumption("ch3.Z1", "Z1 = 0 (the thesis' own choice, §3.4).", "Printed; N11, N12 and [M1 T1 P1 Jd1] depend on it.",
+               ("ch3.N11", "ch3.N12", "ch3.M", "ch3.T", "ch3.P", "ch3.Jd", "ch3.J", "ch3.H", "ch3.N", "ch3.eig_N")),
+    Assumption("ch3.Z2", "Z2 = 0 and N22 keeps its only possible pole −4.",
+               "G2 = 0, so F22 − Z2 G2 = F22 for every Z2: the pole is fixed and Z2 is immaterial; we take the thesis' Z2 = 0."),
+    Assumption("ch3.e0", "Fig. 3.1 starts from e(0) = (e_y(0), e_1(0)) = (1, 1) and runs 10 s with step 1 ms.",
+               "The thesis gives neither the initial error nor the horizon of Fig. 3.1.",
+               ("ch3.fig31_finite_time", "ch3.thm1_reaching_bound", "ch3.fig31_convergence")),
+    Assumption("ch3.plant", "Full-plant simulation: τ = 1 s, u(t) = sin t, x̃(t) = φ = (1, 0.5) on [−1, 0], "
+               "ξ(0) chosen so that e(0) = (1, 1).",
+               "The thesis gives no delay, input or initial function; τ = 1 s is of the order of the plant's time "
+               "constants, the input is smooth and persistent, and the same e(0) as Fig. 3.1 lets the full simulation "
+               "be checked against the error equation."),
+]
+
+
+def system() -> NeutralSystem:
+    return NeutralSystem.from_matrices(**DATA)
+
+
+def error_simulation(design: neutral.NeutralDesign, e0=E0, t_end=T_END, h=H_STEP):
+    """The error equation (3.21) in the partitioned coordinates: e' = N e + Γ sgn(e_y)."""
+    rt = design.r_tilde
+    Gam = design.Q @ design.Gamma
+    K = np.hstack([np.eye(rt), np.zeros((rt, design.system.p - rt))])
+    return simulate_sliding(design.N_blocks, Gam, K, e0, t_end, h)
+
+
+def reaching_time_bound(design: neutral.NeutralDesign, sim) -> tuple[float, float]:
+    """Theorem 1: t_s ≤ ‖e_y(0)‖/η with η from the reaching condition (3.20) along the
+    computed trajectory: e_yᵀ e_y' = e_yᵀ(N11 e_y + N12 e_1) − γ‖e_y‖₁ ≤ −(γ − sup‖N11 e_y + N12 e_1‖)‖e_y‖."""
+    rt = design.r_tilde
+    Nb = design.N_blocks
+    gamma = -(design.Q @ design.Gamma)[0, 0]
+    before = sim.t <= (sim.reaching_times[0] if np.isfinite(sim.reaching_times[0]) else sim.t[-1])
+    drift = np.abs(sim.x[before] @ Nb[:rt].T).max() if before.any() else 0.0
+    eta = gamma - drift
+    ey0 = float(np.linalg.norm(sim.x[0, :rt]))
+    return eta, (ey0 / eta if eta > 0 else np.inf)
+
+
+def plant_simulation(design: neutral.NeutralDesign, tau=TAU, t_end=T_END, h=H_STEP):
+    """Plant (3.1) by the method of steps, observer (3.2) by the sliding-mode integrator."""
+    s = design.system
+    sol = simulate_neutral(s.E, s.A, s.Ad, s.F, s.B, u, lambda t: PHI, lambda t: np.zeros(2), tau, t_end)
+    y = lambda t: s.C @ sol.x(t)
+    z = lambda t: s.L @ sol.x(t)
+    xi0 = z(0.0) - design.M @ y(0.0) + design.Q.T @ E0  # so that e(0) = E0 in the coordinates of (3.13)
+    w = lambda t: design.J @ y(t) + design.Jd @ y(t - tau) + design.H @ u(t)
+    KM_G = design.K @ design.M - design.G  # K e = K ξ + (K M − G) y: the switching uses y only
+    c = lambda t: KM_G @ y(t)
+    def w_many(ts):
+        ys, yd = sol.x_many(ts) @ s.C.T, sol.x_many(ts - tau) @ s.C.T
+        us = np.array([u(t) for t in ts]).reshape(len(ts), -1)
+        return ys @ design.J.T + yd @ design.Jd.T + us @ design.H.T
+
+    obs = simulate_sliding(design.N, design.Gamma, design.K, xi0, t_end, h, w=w, c=c, w_many=w_many,
+                           c_many=lambda ts: sol.x_many(ts) @ s.C.T @ KM_G.T)
+    X = sol.x_many(obs.t)
+    Z, Y = X @ s.L.T, X @ s.C.T
+    zhat = obs.x + Y @ design.M.T
+    return dict(t=obs.t, z=Z, zhat=zhat, e=zhat - Z, obs=obs, sol=sol)
+
+
+def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
+    """Theorem 2 on random systems: printed (3.24)/(3.25) vs reduced (3.41)/(3.51) vs a
+    direct vectorized solution of (3.16)–(3.19) (``replication.direct``)."""
+    rng = np.random.default_rng(seed)
+    tally = {"systems": 0, "(3.24) holds": 0, "(3.24) fails": 0, "(3.25) holds (given (3.24))": 0,
+             "(3.25) fails (given (3.24))": 0}
+    bad = {"equiv_1": [], "equiv_2": [], "iff": []}
+    while tally["systems"] < count:
+        n = int(rng.integers(2, 4))
+        r = int(rng.integers(1, n + 1))
+        p = int(rng.integers(1, n + 1))
+        rt = int(rng.integers(0, min(r, p) + 1))
+        sysr = random_systems.neutral(rng, n, r, p, rt, singular_E=bool(rng.random() < 0.2))
+        if sysr is None:
+            continue
+        tally["systems"] += 1
+        c = {x.label: x.holds for x in neutral.conditions(sysr)}
+        d = direct.neutral_direct(sysr, rt)
+        tally["(3.24) holds" if c["(3.24)"] else "(3.24) fails"] += 1
+        if c["(3.24)"] != c["(3.41)"] or c["(3.24)"] != d.solvable:
+            bad["equiv_1"].append(sysr)
+        if c["(3.24)"]:
+            tally["(3.25) holds (given (3.24))" if c["(3.25)"] else "(3.25) fails (given (3.24))"] += 1
+            if c["(3.25)"] != c["(3.51)"]:
+                bad["equiv_2"].append(sysr)
+        hur = d.hurwitz_n22_exists(rt)
+        if hur is not None and (c["(3.24)"] and c["(3.25)"]) != hur:
+            bad["iff"].append(sysr)
+    return dict(tally=tally, bad=bad)
+
+
+def _fmt_system(s: NeutralSystem) -> str:
+    f = lambda M: "[" + "; ".join(" ".join(fmt_num(x) for x in r) for r in M) + "]"
+    return f"E={f(s.E)}, A={f(s.A)}, Ad={f(s.Ad)}, F={f(s.F)}, C={f(s.C)}, L={f(s.L)}"
+
+
+def run() -> ChapterResult:
+    sys_ = system()
+    des = neutral.design(sys_, poles=None, Z1=np.zeros((1, 5)), gamma=GAMMA1)
+    ex = neutral.exact_design(sys_)
+    conds = {c.label: c for c in neutral.conditions(sys_, exact=True)}
+    rc: dict[str, Recomputed] = {}
+
+    def cond_claim(label):
+        c = conds[label]
+        shown = f"{'holds' if c.holds else 'fails'} (rank {c.lhs_rank} vs {c.rhs_rank}; exact: {'holds' if c.exact_holds else 'fails'})"
+        return Recomputed(c.holds and bool(c.exact_holds), display=shown,
+                          note=None if c.exact_holds == c.holds else "float and exact decisions disagree")
+
+    rc["ch3.cond_3_24"] = cond_claim("(3.24)")
+    rc["ch3.G"] = matrix_claim(des.G, ex["G"])
+    for k in ("F22", "G2", "Z2", "F21", "G1", "Z1"):
+        rc[f"ch3.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=("ch3.pinv",))
+    rc["ch3.cond_3_25"] = cond_claim("(3.25)")
+    Nb, NX = des.N_blocks, ex["N"]
+    rc["ch3.N22"] = matrix_claim(Nb[1:, 1:], NX[1:, 1:])
+    rc["ch3.N21"] = matrix_claim(Nb[1:, :1], NX[1:, :1], depends_on=("ch3.pinv",))
+    rc["ch3.N11"] = matrix_claim(Nb[:1, :1], NX[:1, :1], depends_on=("ch3.pinv", "ch3.Z1"))
+    rc["ch3.N12"] = matrix_claim(Nb[:1, 1:], NX[:1, 1:], depends_on=("ch3.pinv", "ch3.Z1"))
+    own = des.residuals()
+    for k in ("M", "T", "Jd", "J", "H"):
+        rc[f"ch3.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=("ch3.pinv", "ch3.Z1"))
+    with_printed_P = dataclasses.replace(des, P=PRINTED_P).residuals()
+    rc["ch3.P"] = matrix_claim(des.P, ex["P"], residual_printed=with_printed_P, residual_recomputed=own,
+                               depends_on=("ch3.pinv", "ch3.Z1"),
+                               note=("With the printed M = [1 1]^T, (3.19) P E + M C = L fixes P uniquely "
+                                     "(E = [I 0]), P = L~ - M C~ = [0 0; 0 1]; the printed P would also give "
+                                     f"H = P B = [{fmt_num((PRINTED_P @ sys_.B)[0, 0])}; {fmt_num((PRINTED_P @ sys_.B)[1, 0])}], "
+                                     "not the printed H = [0; 1], which the correct P does give."))
+    rc["ch3.N"] = matrix_claim(Nb, NX, depends_on=("ch3.pinv", "ch3.Z1"))
+    eigN = np.linalg.eigvals(Nb)
+    rc["ch3.eig_N"] = Recomputed(list(eigN), depends_on=("ch3.Z1",))
+    n22_hurwitz = bool(np.all(np.real(des.n22_eigenvalues) < 0))
+    n_hurwitz = bool(np.all(np.real(eigN) < 0))
+    rc["ch3.N_not_hurwitz"] = Recomputed(n22_hurwitz and not n_hurwitz,
+                                         display=f"N22 eigenvalues {{{', '.join(fmt_num(x.real) for x in des.n22_eigenvalues)}}}, "
+                                                 f"max Re eig(N) = {fmt_num(max(eigN.real))}")
+
+    # Figure 3.1: the error equation
+    sim = error_simulation(des)
+    ts = sim.reaching_times[0]
+    after = sim.t > ts
+    ey_after = float(np.max(np.abs(sim.s[after]))) if after.any() else np.nan
+    exact_ts = abs(E0[0]) / GAMMA1
+    rc["ch3.fig31_finite_time"] = Recomputed(
+        bool(np.isfinite(ts) and ts < T_END and ey_after <= 1e-12),
+        display=f"t_s = {fmt_num(ts)} s (exact |e_y(0)|/0.3 = {fmt_num(exact_ts)} s); max |e_y| after t_s = {fmt_num(ey_after, 2)}",
+        depends_on=("ch3.e0",))
+    eta, bound = reaching_time_bound(des, sim)
+    rc["ch3.thm1_reaching_bound"] = Recomputed(
+        bool(ts <= bound * (1 + 1e-9)),
+        display=f"t_s = {fmt_num(ts)} s <= ||e_y(0)||/eta = {fmt_num(bound)} s (eta = {fmt_num(eta)})",
+        depends_on=("ch3.e0",),
+        note=("Theorem 1 prints the bound as ||G y(0) - M z^(0)||/eta; M is 2x1 and z^ has 2 entries, so M z^(0) is "
+              "undefined: the bound is read as ||e_y(0)||/eta = ||K z^(0) - G y(0)||/eta, with eta from (3.20) along "
+              "the trajectory. Here N11 = N12 = 0, so (3.20) holds for every eta < 0.3 and the bound is attained."))
+    e_end = float(np.linalg.norm(sim.x[-1]))
+    rc["ch3.fig31_convergence"] = Recomputed(
+        bool(e_end < 1e-9 and ey_after <= 1e-12),
+        display=f"||e(10 s)|| = {fmt_num(e_end, 3)}, e_1 decays as exp(-4 t) on the surface",
+        depends_on=("ch3.e0",))
+
+    # Theorem 2 on random systems
+    camp = theorem_campaign()
+    tl = campaign_line(camp["tally"])
+    for cid, key, what in (("ch3.equiv_3_24_3_41", "equiv_1", "(3.24), (3.41), (3.42) and the direct solvability test agree"),
+                           ("ch3.equiv_3_25_3_51", "equiv_2", "(3.25), (3.52) and detectability (3.51) agree whenever (3.24) holds"),
+                           ("ch3.thm2_iff", "iff", "Conditions 1 and 2 hold exactly when a direct solution with Hurwitz N22 exists (p - r~ = 1)")):
+        b = camp["bad"][key]
+        rc[cid] = Recomputed(not b, display=f"{what} on all of {camp['tally']['systems']} random systems" if not b
+                             else f"{len(b)} disagreement(s)",
+                             counterexample=_fmt_system(b[0]) if b else None,
+                             note=f"Seeded campaign ({tl})." if not b else None)
+
+    # Beyond the thesis: the plant itself
+    full = plant_simulation(des)
+    rho = difference_operator_radius(sys_.E, sys_.F)
+    e_full_vs_err = float(np.max(np.abs(full["e"] - (sim.x @ des.Q.T)))) if len(full["t"]) == len(sim.t) else float("nan")
+    zmax = float(np.max(np.abs(full["z"])))
+    findings = [
+        f"**The example plant is not stable as a neutral system.** The difference operator x̃(t) − Ẽ⁻¹F̃ x̃(t − τ) has "
+        f"spectral radius ρ(Ẽ⁻¹F̃) = {fmt_num(rho)} > 1, so for every delay τ > 0 the characteristic roots form a chain with "
+        f"Re s → ln({fmt_num(rho)})/τ = {fmt_num(np.log(rho) / TAU)} s⁻¹ (τ = {fmt_num(TAU)} s): the plant's state grows "
+        f"without bound whatever the input (max |z| over 10 s: {fmt_num(zmax, 3)}), and its derivative jumps at t = 0 "
+        f"are amplified by {fmt_num(rho)} at every multiple of τ. The thesis does not say so. The observer is unaffected: "
+        "its error equation (3.21) does not involve the plant, so ẑ − z → 0 while z itself diverges.",
+        f"**Full simulation agrees with the error equation.** Simulating (3.1) by the method of steps and the observer (3.2) "
+        f"with J_d y(t − τ) and the sgn term, the error ẑ − z coincides with the solution of (3.21) from the same e(0) to "
+        f"{fmt_num(e_full_vs_err, 2)} (max abs over 10 s), and sliding starts at t = {fmt_num(full['obs'].reaching_times[0])} s.",
+        f"**Exact arithmetic.** All quantities of §3.4 were also computed over the rationals (sympy); Conditions "
+        f"(3.24), (3.25), (3.42), (3.52) were decided exactly, with the same outcome as in floating point.",
+    ]
+    figures = [
+        FigureSpec("fig3_1", "Figure 3.1 regenerated: error trajectories e_y(t), e_1(t) of the §3.4 observer with "
+                   "Γ1 = −0.3, against time and in the (e_y, e_1) plane; the dot marks the reaching time.",
+                   ("ch3.fig31_finite_time", "ch3.thm1_reaching_bound", "ch3.fig31_convergence", "ch3.N_not_hurwitz"),
+                   ("ch3.e0",)),
+        FigureSpec("fig3_plant", "Beyond the thesis: the neutral plant (3.1) with the observer (3.2): z(t) and ẑ(t) "
+                   "(both components) and the estimation error, which converges although the plant diverges.",
+                   ("ch3.fig31_convergence",), ("ch3.plant",)),
+    ]
+    return ChapterResult("ch3", "Chapter 3: neutral-delay systems (§3.4)", rc, ASSUMPTIONS, figures, findings,
+                         data=dict(error=sim, full=full, design=des, rho=rho))

@@ -1,0 +1,488 @@
+"""Numerics kernel: rank decisions with margins, exact rank, the general solution of
+X Σ = Ψ, detectability and closed-right-half-plane rank tests, output-injection pole
+placement.
+
+Conventions (used by every chapter):
+
+* **Rank tolerance.**  A singular value σ counts when σ > tol, with the absolute
+  threshold ``tol = rtol · σ_max`` and ``rtol = max(m, n) · eps`` by default (the
+  NumPy/MATLAB convention).  A caller may pass ``rtol``.  Every decision keeps the
+  singular values on either side of the threshold, so a reader sees how safe it was.
+* **Margin** of a rank decision: ``σ_r / max(σ_{r+1}, tol)`` where σ_r is the smallest
+  singular value counted and σ_{r+1} the largest one not counted (absent for full rank).
+  It is ≥ 1; a margin near 1 means the decision is fragile.
+* **Closed right half-plane.**  An eigenvalue λ is treated as having Re λ ≥ 0 when
+  Re λ ≥ −``EIG_RTOL`` · max(1, ‖F‖), because eigenvalues of defective matrices are
+  only accurate to about eps^(1/k); a mode on the imaginary axis is never missed.
+* **Pencil rank-drop points** are decided at a finite set of points that provably
+  contains all of them (see :func:`pencil_rank_drop_candidates`), never on a grid.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+import sympy as sp
+
+from .errors import InvalidSystem, ObserverDoesNotExist
+
+EPS = np.finfo(float).eps
+#: relative tolerance deciding Re(λ) ≥ 0 for computed eigenvalues (see module docstring)
+EIG_RTOL = 1e-9
+#: relative threshold σ_ρ(λX − Y)/σ_1 below which a pencil loses rank at a computed
+#: candidate λ.  Looser than the rank tolerance because λ itself carries rounding
+#: error of order eps·cond, which enters σ_ρ linearly.
+PENCIL_RTOL = 1e-8
+#: fixed seed of the random projections used for pencils (results do not depend on it
+#: except through rounding; the seed only makes the output byte-reproducible)
+_PROJECTION_SEED = 20081101
+
+
+# --------------------------------------------------------------------------- ranks
+@dataclass(frozen=True)
+class RankDecision:
+    """Numerical rank of a matrix and how safely it was decided."""
+
+    rank: int
+    shape: tuple[int, int]
+    tol: float
+    sigma_kept: float  # smallest singular value counted (nan when rank == 0)
+    sigma_dropped: float  # largest singular value not counted (nan when rank == min(shape))
+
+    @property
+    def margin(self) -> float:
+        """σ_r / max(σ_{r+1}, tol); ≥ 1, large means robust (inf for a zero matrix)."""
+        if self.rank == 0:
+            return float("inf") if not self.sigma_dropped > 0 else self.tol / max(self.sigma_dropped, 1e-300)
+        below = self.sigma_dropped if self.sigma_dropped == self.sigma_dropped else 0.0
+        return self.sigma_kept / max(below, self.tol, 1e-300)
+
+    def describe(self) -> str:
+        lo = "none" if self.sigma_dropped != self.sigma_dropped else f"{self.sigma_dropped:.3g}"
+        hi = "none" if self.sigma_kept != self.sigma_kept else f"{self.sigma_kept:.3g}"
+        return f"rank {self.rank} of {self.shape[0]}x{self.shape[1]} (sigma_r={hi}, sigma_r+1={lo}, tol={self.tol:.2g})"
+
+
+def as_float_matrix(M, name: str = "matrix") -> np.ndarray:
+    """A finite 2-D float array, or :class:`InvalidSystem` naming ``name``."""
+    try:
+        a = np.array(M, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidSystem(f"{name}: not a numeric matrix ({exc})") from None
+    if a.ndim == 1:
+        a = a.reshape(1, -1) if a.size else a.reshape(0, 0)
+    if a.ndim != 2:
+        raise InvalidSystem(f"{name}: expected a 2-D matrix, got an array with {a.ndim} dimensions")
+    if not np.all(np.isfinite(a)):
+        raise InvalidSystem(f"{name}: contains NaN or Inf entries")
+    return a
+
+
+def rank_decision(M, rtol: float | None = None) -> RankDecision:
+    """Numerical rank by SVD with the documented tolerance (module docstring)."""
+    a = np.asarray(M, dtype=complex if np.iscomplexobj(M) else float)
+    m, n = a.shape
+    if a.size == 0:
+        return RankDecision(0, (m, n), 0.0, float("nan"), float("nan"))
+    s = np.linalg.svd(a, compute_uv=False)
+    rel = max(m, n) * EPS if rtol is None else rtol
+    tol = rel * s[0] if s[0] > 0 else 0.0
+    r = int(np.sum(s > tol)) if s[0] > 0 else 0
+    kept = float(s[r - 1]) if r > 0 else float("nan")
+    dropped = float(s[r]) if r < len(s) else float("nan")
+    return RankDecision(r, (m, n), float(tol), kept, dropped)
+
+
+def exact_matrix(M) -> sp.Matrix:
+    """A sympy matrix of exact rationals.  Floats are converted through their shortest
+    decimal representation (``repr``), which recovers the printed decimals of thesis
+    data such as 0.5 or -0.0091 exactly."""
+    if isinstance(M, sp.MatrixBase):
+        return sp.Matrix(M)
+    a = np.atleast_2d(np.asarray(M, dtype=object))
+    return sp.Matrix(a.shape[0], a.shape[1], [sp.Rational(Fraction(repr(float(x)))) if isinstance(x, (float, np.floating)) else sp.Rational(x) for x in a.flat])
+
+
+def exact_rank(M) -> int:
+    """Rank over the rationals (sympy, exact)."""
+    E = exact_matrix(M)
+    if 0 in E.shape:
+        return 0
+    return int(E.rank())
+
+
+@dataclass(frozen=True)
+class RankAgreement:
+    float_rank: RankDecision
+    exact: int
+
+    @property
+    def agree(self) -> bool:
+        return self.float_rank.rank == self.exact
+
+
+def rank_float_and_exact(M_float, M_exact) -> RankAgreement:
+    """Decide the rank both ways; callers report whether float and exact agree."""
+    return RankAgreement(rank_decision(M_float), exact_rank(M_exact))
+
+
+def pinv(M, rtol: float | None = None) -> np.ndarray:
+    """Moore-Penrose inverse consistent with :func:`rank_decision` (same threshold)."""
+    d = rank_decision(M, rtol)
+    a = np.asarray(M, dtype=float)
+    if d.rank == 0:
+        return np.zeros((a.shape[1], a.shape[0]))
+    return np.linalg.pinv(a, rtol=d.tol / max(np.linalg.norm(a, 2), 1e-300) * (1 + 1e-12))
+
+
+# ------------------------------------------------------------------ X Σ = Ψ
+@dataclass(frozen=True)
+class GeneralSolution:
+    """The general solution X = Ψ Σ⁺ + Z (I − Σ Σ⁺) of X Σ = Ψ and its solvability."""
+
+    X: np.ndarray
+    solvable: bool  # rank [Σ; Ψ] == rank Σ
+    rank_sigma: RankDecision
+    rank_augmented: RankDecision
+    residual: float  # max |X Σ − Ψ|
+
+
+def general_solution(Sigma, Psi, Z=None, rtol: float | None = None) -> GeneralSolution:
+    """General solution of ``X Σ = Ψ`` (e.g. (3.48), (3.55), (6.42), (6.49)).
+
+    X = Ψ Σ⁺ + Z (I − Σ Σ⁺) solves the equation for every Z exactly when
+    rank [Σ; Ψ] = rank Σ (the rows of Ψ lie in the row space of Σ); otherwise it is the
+    least-squares solution and ``residual`` says by how much it misses.
+    """
+    S = np.asarray(Sigma, dtype=float)
+    P = np.asarray(Psi, dtype=float)
+    if P.shape[1] != S.shape[1]:
+        raise ValueError(f"X Sigma = Psi: Psi has {P.shape[1]} columns, Sigma {S.shape[1]}")
+    Sp = pinv(S, rtol)
+    X = P @ Sp
+    if Z is not None:
+        Z = np.asarray(Z, dtype=float)
+        X = X + Z @ (np.eye(S.shape[0]) - S @ Sp)
+    rs = rank_decision(S, rtol)
+    ra = rank_decision(np.vstack([S, P]), rtol)
+    res = float(np.max(np.abs(X @ S - P))) if X.size and S.size else 0.0
+    return GeneralSolution(X, ra.rank == rs.rank, rs, ra, res)
+
+
+# --------------------------------------------------------- closed RHP decisions
+def closed_rhp(eigs, scale: float = 1.0) -> list[complex]:
+    """The eigenvalues with Re λ ≥ −EIG_RTOL·max(1, scale), sorted for reproducibility."""
+    thr = -EIG_RTOL * max(1.0, scale)
+    return sorted((complex(l) for l in eigs if np.real(l) >= thr), key=lambda z: (round(z.real, 12), round(z.imag, 12)))
+
+
+@dataclass(frozen=True)
+class DetectabilityDecision:
+    """PBH test of the pair (F, G) at the eigenvalues of F in the closed right half-plane."""
+
+    detectable: bool
+    closed_rhp_eigenvalues: tuple[complex, ...]
+    unobservable: tuple[complex, ...]  # closed-RHP modes that G does not see
+    checks: tuple[RankDecision, ...]
+
+    @property
+    def margin(self) -> float:
+        """Smallest rank margin of the PBH matrices [λI − F; G] (inf when F is Hurwitz)."""
+        return min((c.margin for c in self.checks), default=float("inf"))
+
+
+def detectability(F, G, rtol: float | None = None) -> DetectabilityDecision:
+    """Is the pair (F, G) detectable, i.e. rank [sI − F; G] = dim F for all Re s ≥ 0?
+
+    Deciding it at the eigenvalues of F with Re λ ≥ 0 is sufficient: for any other s,
+    sI − F is invertible, so the stacked matrix already has full column rank.  This is
+    the test (3.51)/(6.52) of the thesis (with the corrected dimension p − r̃).
+    """
+    F = np.asarray(F, dtype=float)
+    k = F.shape[0]
+    G = np.asarray(G, dtype=float).reshape(-1, k) if k else np.zeros((0, 0))
+    if k == 0:
+        return DetectabilityDecision(True, (), (), ())
+    eigs = closed_rhp(np.linalg.eigvals(F), np.linalg.norm(F, 2))
+    checks, bad = [], []
+    for lam in eigs:
+        d = rank_decision(np.vstack([lam * np.eye(k) - F, G.astype(complex)]), rtol)
+        checks.append(d)
+        if d.rank < k:
+            bad.append(lam)
+    return DetectabilityDecision(not bad, tuple(eigs), tuple(bad), tuple(checks))
+
+
+def observability_split(F, G, rtol: float | None = None):
+    """Orthogonal V = [V_o V_u] with span V_u the unobservable subspace of (F, G).
+
+    In these coordinates Vᵀ F V = [[F_oo, 0], [F_uo, F_uu]] and G V = [G_o, 0]; the
+    eigenvalues of F_uu are the modes no output injection can move.  The unobservable
+    subspace is the kernel of the observability matrix [G; GF; …; GF^(k−1)].
+    """
+    F = np.asarray(F, dtype=float)
+    k = F.shape[0]
+    G = np.asarray(G, dtype=float).reshape(-1, k)
+    blocks, Gi = [], G
+    for _ in range(k):
+        blocks.append(Gi)
+        Gi = Gi @ F
+    O = np.vstack(blocks) if blocks else np.zeros((0, k))
+    d = rank_decision(O, rtol)
+    if O.size == 0 or d.rank == 0:
+        return np.zeros((k, 0)), np.eye(k), d
+    _, _, Vt = np.linalg.svd(O)
+    return Vt[: d.rank].T, Vt[d.rank:].T, d
+
+
+# ------------------------------------------------------------- pencil tests
+def _projection(rows: int, cols: int, salt: int) -> np.ndarray:
+    rng = np.random.default_rng([_PROJECTION_SEED, rows, cols, salt])
+    return rng.standard_normal((rows, cols))
+
+
+def pencil_normal_rank(X, Y) -> int:
+    """Normal rank of s X − Y: the rank at three fixed pseudo-random complex points.
+
+    The rank equals the normal rank except at the finitely many rank-drop points, which
+    a point drawn from a continuous distribution misses with probability one; taking
+    the maximum over three points guards against an unlucky draw.
+    """
+    X = np.asarray(X, dtype=float)
+    Y = np.asarray(Y, dtype=float)
+    rng = np.random.default_rng(_PROJECTION_SEED)
+    scale = max(1.0, np.linalg.norm(Y, 2) / max(np.linalg.norm(X, 2), 1e-300))
+    pts = scale * (rng.standard_normal(3) + 1j * rng.standard_normal(3))
+    return max(rank_decision(s * X - Y).rank for s in pts)
+
+
+def pencil_rank_drop_candidates(X, Y, rho: int) -> np.ndarray:
+    """Finite set that contains every s with rank(sX − Y) < ρ (ρ = normal rank).
+
+    With U (ρ × m) and V (n × ρ) fixed pseudo-random matrices, rank(U M V) ≤ rank(M),
+    so at every rank-drop point of sX − Y the ρ × ρ pencil U(sX − Y)V is singular, i.e.
+    s is one of its generalized eigenvalues.  The projection is checked to be a regular
+    pencil (nonsingular at a generic point), so it has at most ρ finite eigenvalues: the
+    candidate set is finite and provably complete.  Candidates that are not rank-drop
+    points of the original pencil are discarded by the caller's rank test.
+    """
+    X = np.asarray(X, dtype=float)
+    Y = np.asarray(Y, dtype=float)
+    m, n = X.shape
+    if rho == 0:
+        return np.zeros(0, dtype=complex)
+    for salt in range(5):
+        U, V = _projection(rho, m, salt), _projection(n, rho, salt + 100)
+        a, b = U @ Y @ V, U @ X @ V
+        s0 = 0.7071 + 0.5j
+        if rank_decision(s0 * b - a).rank == rho:
+            w = scipy.linalg.eigvals(a, b, homogeneous_eigvals=True)
+            alpha, beta = w[0], w[1]
+            finite = np.abs(beta) > 1e-12 * np.maximum(np.abs(alpha), 1.0)
+            return np.sort_complex(alpha[finite] / beta[finite])
+    raise RuntimeError("no regular projection of the pencil found (normal rank misjudged)")
+
+
+@dataclass(frozen=True)
+class PencilDecision:
+    """Does rank(sX − Y) equal ``target`` for every s with Re s ≥ 0?"""
+
+    holds: bool
+    normal_rank: int
+    target: int
+    candidates: tuple[complex, ...]  # closed-RHP candidates examined
+    drops: tuple[complex, ...]  # closed-RHP points where the rank is below the normal rank
+    margin: float  # smallest σ_ρ/σ_1 at examined candidates that were not drops (inf if none)
+
+
+def crhp_pencil_rank(X, Y, target: int) -> PencilDecision:
+    """rank(sX − Y) = target ∀ s ∈ ℂ, Re s ≥ 0, decided at a finite sufficient set.
+
+    Fails outright if the normal rank differs from ``target`` (then the equality fails
+    for all s but finitely many).  Otherwise it fails exactly at the rank-drop points in
+    the closed right half-plane, all of which lie among
+    :func:`pencil_rank_drop_candidates`.
+    """
+    X = np.asarray(X, dtype=float)
+    Y = np.asarray(Y, dtype=float)
+    rho = pencil_normal_rank(X, Y)
+    cands = pencil_rank_drop_candidates(X, Y, rho)
+    scale = max(np.linalg.norm(Y, 2) / max(np.linalg.norm(X, 2), 1e-300), 1.0)
+    rhp = closed_rhp(cands, scale)
+    drops, margins = [], []
+    for lam in rhp:
+        s = np.linalg.svd(lam * X - Y, compute_uv=False)
+        ratio = s[rho - 1] / s[0] if rho > 0 and s[0] > 0 else 1.0
+        if ratio <= PENCIL_RTOL:
+            drops.append(lam)
+        else:
+            margins.append(ratio / PENCIL_RTOL)
+    holds = rho == target and not drops
+    return PencilDecision(holds, rho, target, tuple(rhp), tuple(drops), min(margins, default=float("inf")))
+
+
+def exact_pencil_rank_drops(X_exact: sp.Matrix, Y_exact: sp.Matrix):
+    """Exact normal rank of sX − Y over Q(s) and the exact count of rank-drop points
+    with Re s ≥ 0.
+
+    The rank drops below the normal rank ρ exactly at the roots of d_ρ(s), the gcd of
+    all ρ × ρ minors (ρ-th determinantal divisor).  Its closed-right-half-plane roots
+    are counted exactly with sympy's root counting in a rectangle that contains every
+    root (Cauchy bound).  Returns (ρ, d_ρ as a Poly, number of roots with Re ≥ 0).
+    """
+    from itertools import combinations
+
+    s = sp.Symbol("s")
+    M = s * X_exact - Y_exact
+    from sympy.polys.matrices import DomainMatrix
+
+    dM = DomainMatrix.from_Matrix(M).convert_to(sp.QQ.frac_field(s))
+    rho = int(dM.rank())
+    if rho == 0:
+        return 0, sp.Poly(1, s), 0
+    g = sp.Poly(0, s)
+    rows, cols = M.shape
+    for ri in combinations(range(rows), rho):
+        for ci in combinations(range(cols), rho):
+            sub = M.extract(list(ri), list(ci))
+            d = sp.Poly(sub.det(method="berkowitz"), s, domain=sp.QQ)
+            if not d.is_zero:
+                g = d if g.is_zero else sp.gcd(g, d)
+                if g.degree() == 0:
+                    return rho, sp.Poly(1, s), 0
+    if g.degree() <= 0:
+        return rho, sp.Poly(1, s), 0
+    coeffs = [abs(c) for c in g.all_coeffs()]
+    bound = 1 + max(coeffs[1:]) / coeffs[0]
+    R = sp.Rational(bound) + 1
+    n_rhp = g.count_roots(sp.Integer(0) - sp.I * R, R + sp.I * R)
+    return rho, g.monic(), int(n_rhp)
+
+
+# ------------------------------------------------------------- pole placement
+@dataclass(frozen=True)
+class Placement:
+    """Output injection N = F − Z G with requested and achieved spectrum."""
+
+    Z: np.ndarray
+    requested: tuple[complex, ...]
+    achieved: tuple[complex, ...]
+    fixed_modes: tuple[complex, ...]  # eigenvalues of F that no Z can move
+    rank_G: RankDecision
+    method: str
+
+
+def _sorted_spectrum(vals) -> tuple[complex, ...]:
+    return tuple(sorted((complex(v) for v in vals), key=lambda z: (round(z.real, 9), round(z.imag, 9))))
+
+
+def parse_poles(poles) -> list[complex]:
+    """Poles as given in the input JSON: numbers, or [re, im] pairs (a pair stands for
+    the conjugate pair re ± i·im when im ≠ 0)."""
+    out: list[complex] = []
+    for p in poles:
+        if isinstance(p, (list, tuple)):
+            if len(p) != 2:
+                raise InvalidSystem(f"poles: a complex pole must be given as [re, im], got {p!r}")
+            re, im = float(p[0]), float(p[1])
+            if not (np.isfinite(re) and np.isfinite(im)):
+                raise InvalidSystem("poles: contains NaN or Inf")
+            out.extend([complex(re, im), complex(re, -im)] if im != 0 else [complex(re, 0)])
+        else:
+            z = complex(p)
+            if not np.isfinite(z):
+                raise InvalidSystem("poles: contains NaN or Inf")
+            out.append(z)
+    return out
+
+
+def default_poles(count: int) -> list[complex]:
+    """Documented default for movable modes when no poles are requested: −1, −2, …"""
+    return [complex(-(i + 1), 0) for i in range(count)]
+
+
+def _match_fixed(requested: list[complex], fixed: list[complex], scale: float) -> list[complex]:
+    """Remove the fixed modes from the requested list (each once); raise if one is missing."""
+    rest = list(requested)
+    tol = 1e-6 * max(1.0, scale)
+    for f in fixed:
+        j = min(range(len(rest)), key=lambda i: abs(rest[i] - f), default=None)
+        if j is None or abs(rest[j] - f) > tol:
+            raise InvalidSystem(
+                "poles: the requested spectrum of N22 must contain the fixed modes "
+                f"{_fmt_modes(fixed)} (eigenvalues of F22 that no Z2 can move, (3.61b)/(6.56b))"
+            )
+        rest.pop(j)
+    return rest
+
+
+def _fmt_modes(modes) -> str:
+    return "{" + ", ".join(f"{m.real:.6g}" + (f"{m.imag:+.6g}i" if abs(m.imag) > 0 else "") for m in modes) + "}"
+
+
+def place_output_injection(F, G, poles=None, label: str = "N22 = F22 - Z2 G2", rtol: float | None = None) -> Placement:
+    """Z with eig(F − Z G) at the requested poles, via scipy.signal.place_poles on the
+    dual pair (Fᵀ, Gᵀ) restricted to the observable part of (F, G).
+
+    * G = 0 (or generally, unobservable modes): those eigenvalues of F are fixed.  The
+      request must contain them; when ``poles`` is None they are kept and the movable
+      ones go to :func:`default_poles`.  Unstable fixed modes → ObserverDoesNotExist.
+    * rank-deficient G: G is replaced by an orthonormal basis of its row space, so
+      place_poles sees a full-rank input matrix; Z is mapped back.
+    * complex poles must come in conjugate pairs.
+    """
+    F = np.asarray(F, dtype=float)
+    k = F.shape[0]
+    G = np.asarray(G, dtype=float).reshape(-1, k)
+    Vo, Vu, _ = observability_split(F, G, rtol)
+    Fh = np.hstack([Vo, Vu]).T @ F @ np.hstack([Vo, Vu])
+    ko = Vo.shape[1]
+    fixed = list(_sorted_spectrum(np.linalg.eigvals(Fh[ko:, ko:]))) if k - ko else []
+    rank_G = rank_decision(G, rtol)
+    scale = max(1.0, np.linalg.norm(F, 2))
+    unstable = closed_rhp(fixed, scale)
+    if unstable:
+        from .conditions import Condition
+
+        cond = Condition(label=label, description="pair (F22, G2) detectable", holds=False,
+                         lhs_rank=None, rhs_rank=None, margin=None,
+                         detail=f"fixed modes with Re >= 0: {_fmt_modes(unstable)}")
+        raise ObserverDoesNotExist(
+            f"N22 cannot be made Hurwitz: the pair (F22, G2) is not detectable; modes {_fmt_modes(unstable)} "
+            "are unobservable from G2 and lie in the closed right half-plane ((3.51)/(6.52))", cond)
+    if poles is None:
+        requested = fixed + default_poles(ko)
+    else:
+        requested = list(poles)
+        if len(requested) != k:
+            raise InvalidSystem(f"poles: N22 is {k}x{k}, so {k} poles are needed, got {len(requested)}")
+        for z in requested:
+            if z.real >= 0:
+                raise InvalidSystem(f"poles: requested pole {z:.6g} is not in the open left half-plane; N22 must be Hurwitz (3.15)")
+        conj_ok = all(any(abs(w - z.conjugate()) <= 1e-9 * max(1, abs(z)) for w in requested) for z in requested)
+        if not conj_ok:
+            raise InvalidSystem("poles: complex poles must come in conjugate pairs")
+    movable = _match_fixed(requested, fixed, scale)
+    Z = np.zeros((k, G.shape[0]))
+    method = "none (no movable modes)"
+    if ko:
+        Fo = Fh[:ko, :ko]
+        Go = G @ Vo
+        # orthonormal basis of the row space of Go so that place_poles gets full rank
+        U, sv, Wt = np.linalg.svd(Go, full_matrices=False)
+        kr = rank_decision(Go, rtol).rank
+        Gr = Wt[:kr]  # kr x ko, orthonormal rows, Go = U_r diag(sv_r) Gr
+        try:
+            res = scipy.signal.place_poles(Fo.T, Gr.T, np.array(movable))
+        except ValueError as exc:
+            raise InvalidSystem(f"poles: scipy.signal.place_poles cannot place {_fmt_modes(movable)}: {exc}") from None
+        W = res.gain_matrix.T  # ko x kr, eig(Fo − W Gr) = movable
+        # W Gr = W diag(1/sv) U_rᵀ Go  → Ẑ_o = W diag(1/sv_r) U_rᵀ
+        Zo = W @ np.diag(1.0 / sv[:kr]) @ U[:, :kr].T
+        Z = Vo @ Zo
+        method = "scipy.signal.place_poles on the dual observable part" + (" (rank-deficient G reduced)" if kr < G.shape[0] else "")
+    achieved = _sorted_spectrum(np.linalg.eigvals(F - Z @ G))
+    return Placement(Z, _sorted_spectrum(requested), achieved, tuple(fixed), rank_G, method)

@@ -1,0 +1,1 @@
+"""One module per design algorithm, named after the system class (see ARCHITECTURE.md)."""
