@@ -148,6 +148,7 @@ class Family:
     L2: Matrix
     R: list
     top: list
+    data: dict = field(default_factory=dict)  # the chapter's own matrices (E, Au, C, G, ...)
 
     @cached_property
     def L(self):
