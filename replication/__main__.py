@@ -250,6 +250,8 @@ def main(argv=None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # stdout closed early (e.g. piped into head): not an error of ours
+        return 0
     except Exception as exc:  # noqa: BLE001 — the contract: never a traceback to the user
         print(f"internal error (please report): {type(exc).__name__}: {exc}", file=sys.stderr)
         return 3

@@ -67,10 +67,17 @@ def crhp_rank_equality(label: str, description: str, X, Y, rhs, *, X_exact=None,
     parts.append(f"{len(pd.candidates)} closed-RHP candidate point(s) examined")
     exact = None
     if X_exact is not None and Y_exact is not None and rhs_exact is not None:
-        rho, dpoly, n_rhp = linalg.exact_pencil_rank_drops(X_exact, Y_exact)
+        rho, dpoly, crhp_free = linalg.exact_pencil_rank_drops(X_exact, Y_exact)
         er = linalg.exact_rank(rhs_exact)
-        exact = rho == er and n_rhp == 0
-        parts.append(f"exact: normal rank {rho}, {n_rhp} rank-drop point(s) with Re s >= 0, RHS rank {er}")
+        if rho != er:
+            exact = False
+        elif crhp_free:
+            exact = True  # proof: no candidate point in the closed RHP
+        else:
+            exact = None  # candidates in the closed RHP: decided in floating point only (see detail)
+        parts.append(f"exact: normal rank {rho}, RHS rank {er}, "
+                     + ("no possible rank drop with Re s >= 0 (Routh-Hurwitz on the exact candidate polynomial)"
+                        if crhp_free else f"candidate polynomial of degree {dpoly.degree()} has roots with Re s >= 0"))
     margin = min(dr.margin, pd.margin)
     return Condition(label, description, pd.holds, pd.normal_rank, dr.rank, margin, "; ".join(parts), exact)
 

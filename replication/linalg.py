@@ -324,42 +324,61 @@ def crhp_pencil_rank(X, Y, target: int) -> PencilDecision:
     return PencilDecision(holds, rho, target, tuple(rhp), tuple(drops), min(margins, default=float("inf")))
 
 
-def exact_pencil_rank_drops(X_exact: sp.Matrix, Y_exact: sp.Matrix):
-    """Exact normal rank of sX − Y over Q(s) and the exact count of rank-drop points
-    with Re s ≥ 0.
+def hurwitz_polynomial(poly: sp.Poly) -> bool:
+    """Exact Routh–Hurwitz test: are all roots of ``poly`` (rational coefficients) in the
+    open left half-plane?  True iff, with a positive leading coefficient, all leading
+    principal minors of the Hurwitz matrix are positive."""
+    c = [sp.Rational(x) for x in poly.all_coeffs()]
+    if c[0] < 0:
+        c = [-x for x in c]
+    deg = len(c) - 1
+    if deg == 0:
+        return True
+    H = sp.zeros(deg, deg)
+    for i in range(deg):
+        for j in range(deg):
+            k = 2 * (j + 1) - (i + 1)  # Hurwitz matrix H_ij = a_{2j−i} (1-based), a_k = c[k]
+            if 0 <= k <= deg:
+                H[i, j] = c[k]
+    return all(H[:m, :m].det() > 0 for m in range(1, deg + 1))
 
-    The rank drops below the normal rank ρ exactly at the roots of d_ρ(s), the gcd of
-    all ρ × ρ minors (ρ-th determinantal divisor).  Its closed-right-half-plane roots
-    are counted exactly with sympy's root counting in a rectangle that contains every
-    root (Cauchy bound).  Returns (ρ, d_ρ as a Poly, number of roots with Re ≥ 0).
+
+def exact_pencil_rank_drops(X_exact: sp.Matrix, Y_exact: sp.Matrix):
+    """Exact normal rank of sX − Y over Q(s) and an exact polynomial whose roots contain
+    every point where the rank drops; returns (ρ, g, crhp_free).
+
+    For fixed rational U (ρ × m), V (n × ρ), rank(U M V) ≤ rank M, so every rank-drop
+    point of M = sX − Y is a root of det(U M V); g is the gcd of two such determinants
+    (two independent projections, so spurious roots of one rarely survive).  If g has
+    no root with Re s ≥ 0 (exact Routh–Hurwitz, :func:`hurwitz_polynomial`), the
+    rank equals ρ on the whole closed right half-plane — a proof.  If g has such roots,
+    ``crhp_free`` is False: either a genuine rank drop or a spurious common root, and
+    the caller's floating-point decision at the candidates tells which.
     """
-    from itertools import combinations
+    from sympy.polys.matrices import DomainMatrix
 
     s = sp.Symbol("s")
     M = s * X_exact - Y_exact
-    from sympy.polys.matrices import DomainMatrix
-
     dM = DomainMatrix.from_Matrix(M).convert_to(sp.QQ.frac_field(s))
     rho = int(dM.rank())
     if rho == 0:
-        return 0, sp.Poly(1, s), 0
-    g = sp.Poly(0, s)
+        return 0, sp.Poly(1, s), True
     rows, cols = M.shape
-    for ri in combinations(range(rows), rho):
-        for ci in combinations(range(cols), rho):
-            sub = M.extract(list(ri), list(ci))
-            d = sp.Poly(sub.det(method="berkowitz"), s, domain=sp.QQ)
-            if not d.is_zero:
-                g = d if g.is_zero else sp.gcd(g, d)
-                if g.degree() == 0:
-                    return rho, sp.Poly(1, s), 0
+    g = None
+    for salt in range(2):
+        rng = np.random.default_rng([_PROJECTION_SEED, rows, cols, 7 + salt])
+        U = sp.Matrix(rng.integers(-5, 6, (rho, rows)).tolist())
+        V = sp.Matrix(rng.integers(-5, 6, (cols, rho)).tolist())
+        d = DomainMatrix.from_Matrix(U * M * V).convert_to(sp.QQ[s]).det()
+        p = sp.Poly(sp.QQ[s].to_sympy(d), s, domain=sp.QQ)
+        if p.is_zero:
+            continue  # an unlucky projection: the other one decides
+        g = p if g is None else sp.gcd(g, p)
+    if g is None:
+        raise RuntimeError("exact pencil test: both projections singular (normal rank misjudged)")
     if g.degree() <= 0:
-        return rho, sp.Poly(1, s), 0
-    coeffs = [abs(c) for c in g.all_coeffs()]
-    bound = 1 + max(coeffs[1:]) / coeffs[0]
-    R = sp.Rational(bound) + 1
-    n_rhp = g.count_roots(sp.Integer(0) - sp.I * R, R + sp.I * R)
-    return rho, g.monic(), int(n_rhp)
+        return rho, sp.Poly(1, s), True
+    return rho, g.monic(), hurwitz_polynomial(g)
 
 
 # ------------------------------------------------------------- pole placement
@@ -436,6 +455,11 @@ def place_output_injection(F, G, poles=None, label: str = "N22 = F22 - Z2 G2", r
     """
     F = np.asarray(F, dtype=float)
     k = F.shape[0]
+    if k == 0:  # p = r̃: there is no N22 (every functional is measured)
+        if poles:
+            raise InvalidSystem(f"poles: N22 is empty (p = r~), so no poles can be requested, got {len(poles)}")
+        m = np.asarray(G).shape[0] if np.asarray(G).ndim == 2 else 0
+        return Placement(np.zeros((0, m)), (), (), (), rank_decision(np.zeros((m, 0))), "none (N22 is empty)")
     G = np.asarray(G, dtype=float).reshape(-1, k)
     Vo, Vu, _ = observability_split(F, G, rtol)
     Fh = np.hstack([Vo, Vu]).T @ F @ np.hstack([Vo, Vu])

@@ -214,7 +214,8 @@ def simulate_sliding(A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None,
         x = free + st.PhiGamma @ sigma
         t = grid[g]
         s_now = K @ x + c_end
-        new_on = np.abs(sigma) < 1 - 1e-12
+        # on the surface: the selection is interior to [−1, 1], or s landed on zero (to rounding)
+        new_on = (np.abs(sigma) < 1 - 1e-12) | (np.abs(s_now) <= 1e-13 * scale)
         for i in range(k):
             if new_on[i] and np.isnan(reach[i]):
                 reach[i] = t

@@ -1,0 +1,120 @@
+"""The CLI contract: exit statuses 0/1/2, JSON output, no traceback ever."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(*args):
+    p = subprocess.run([sys.executable, "-m", "replication", *args], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert "Traceback" not in p.stderr and "Traceback" not in p.stdout
+    return p
+
+
+def write(tmp_path, obj, name="sys.json"):
+    f = tmp_path / name
+    f.write_text(json.dumps(obj) if not isinstance(obj, str) else obj)
+    return str(f)
+
+
+UNSEEN = {  # a 3rd-order neutral system not from the thesis, L not in the form (3.9)
+    "E": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+    "A": [[0, 2, 0], [-2, 0, 2], [2, 2, 0]],
+    "Ad": [[2, 0, 0], [0, -1, 1], [0, 0, 0]],
+    "F": [[0.5, 0, 0.5], [0, 0, 0], [0, 0, 0]],
+    "B": [[-1], [2], [0]],
+    "C": [[-1, -2, 0], [-1, -1, -1]],
+    "L": [[0, -2, 0], [1, -1, 1]],
+}
+
+
+def residual_check(sys_json, obs):
+    """(3.16)–(3.19) recomputed here from the JSON output."""
+    n = len(sys_json["A"])
+    M = {k: np.array(v, dtype=float) for k, v in obs.items()}
+    Z = np.zeros((n, n))
+    E = np.hstack([np.array(sys_json["E"], float), Z])
+    A = np.hstack([np.array(sys_json["A"], float), Z])
+    Ad = np.hstack([np.array(sys_json["Ad"], float), np.array(sys_json["F"], float)])
+    C = np.hstack([np.array(sys_json["C"], float), np.zeros((len(sys_json["C"]), n))])
+    L = np.hstack([np.array(sys_json["L"], float), np.zeros((len(sys_json["L"]), n))])
+    B = np.array(sys_json["B"], float)
+    P = M["P"]
+    return max(np.abs(M["N"] @ P @ E + M["J"] @ C - P @ A).max(), np.abs(M["Jd"] @ C - P @ Ad).max(),
+               np.abs(M["H"] - P @ B).max(), np.abs(P @ E + M["M"] @ C - L).max())
+
+
+def test_design_neutral_unseen_system(tmp_path):
+    f = write(tmp_path, {**UNSEEN, "poles": [-2.5]})
+    p = run("design", "neutral", "--system", f)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["exists"] and out["kind"] == "neutral"
+    assert residual_check(UNSEEN, out["observer"]) < 1e-9
+    assert all(v < 1e-9 for v in out["residuals"].values())
+    assert np.allclose([complex(*z) for z in out["n22_eigenvalues"]], [-2.5], atol=1e-8)
+
+
+def test_design_neutral_no_observer_exits_1_naming_the_condition(tmp_path):
+    # §3.4 with Ã22 = +1: G2 = 0 and F22 = +1, so N22 is fixed and unstable
+    bad = {"E": [[1, 0], [0, 1]], "A": [[-2, 3], [0.5, 1]], "Ad": [[1, -0.5], [0, 0]], "F": [[2, 1], [0, 0]],
+           "B": [[1], [1]], "C": [[1, 0]], "L": [[1, 0], [1, 1]]}
+    f = write(tmp_path, bad)
+    p = run("design", "neutral", "--system", f)
+    if p.returncode == 0:
+        pytest.fail("expected no observer for this system")
+    assert p.returncode == 1
+    out = json.loads(p.stdout)
+    assert out["exists"] is False and out["failing_condition"] in ("(3.24)", "(3.25)")
+    assert ("(3.24)" in p.stderr) or ("(3.25)" in p.stderr)
+
+
+@pytest.mark.parametrize("content,needle", [
+    ("{not json", "not valid JSON"),
+    (json.dumps({**UNSEEN, "A": [[1, 2], [3, 4]]}), "expected 2 rows"),
+    (json.dumps({k: v for k, v in UNSEEN.items() if k != "F"}), "missing F"),
+    (json.dumps({**UNSEEN, "C": [[1, 0, 0], [2, 0, 0]]}), "Rank(C)"),
+    (json.dumps({**UNSEEN, "poles": [1.0]}), "left half-plane"),
+    (json.dumps({**UNSEEN, "Ad": [["a", 0, 0], [0, 0, 0], [0, 0, 0]]}), "non-numeric"),
+    (json.dumps({**UNSEEN, "bogus": 1}), "unknown key"),
+    ('{"E": [[NaN]]}', "missing"),
+])
+def test_invalid_input_exits_2_with_one_line(tmp_path, content, needle):
+    f = write(tmp_path, content)
+    p = run("design", "neutral", "--system", f)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert needle in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_nan_entries_are_invalid(tmp_path):
+    f = write(tmp_path, json.dumps(UNSEEN).replace("0.5", "NaN", 1))
+    p = run("design", "neutral", "--system", f)
+    assert p.returncode == 2 and "NaN" in p.stderr
+
+
+def test_conditions_command(tmp_path):
+    p = run("conditions", "neutral", "--system", write(tmp_path, UNSEEN))
+    assert p.returncode == 0
+    labels = [c["label"] for c in json.loads(p.stdout)["conditions"]]
+    assert {"(3.24)", "(3.25)", "(3.41)", "(3.51)"} <= set(labels)
+
+
+def test_claims_json_for_ch3():
+    p = run("claims", "--chapter", "ch3", "--format", "json")
+    assert p.returncode == 0, p.stderr
+    rows = json.loads(p.stdout)
+    assert rows and all(set(r) == {"id", "where", "printed", "recomputed", "verdict", "note"} for r in rows)
+    ids = {r["id"] for r in rows}
+    for k in ("G", "F22", "G2", "Z2", "N22", "F21", "G1", "N21", "Z1", "N11", "N12", "M", "T", "Jd", "P", "J", "H",
+              "eig_N", "cond_3_24", "cond_3_25"):
+        assert f"ch3.{k}" in ids
+
+
+def test_unknown_chapter_and_kind_exit_2(tmp_path):
+    assert run("claims", "--chapter", "ch9").returncode == 2
+    assert run("design", "lipschitz-typo", "--system", write(tmp_path, UNSEEN)).returncode == 2
