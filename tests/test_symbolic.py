@@ -98,12 +98,6 @@ def test_known_errata_detected(steps):
     assert "F22^T R" in by["ch5.lmi_5_20"].correction
 
 
-def test_deterministic():
-    a = [st.as_dict() for st in run_all()]
-    b = [st.as_dict() for st in run_all()]
-    assert a == b
-
-
 # ---- independent re-checks of the counterexamples (plain sympy) -----------------------
 s = sp.Symbol("s")
 
@@ -174,21 +168,17 @@ def test_cex_lmi_printed_nonsymmetric_independent():
     assert blk != blk.T
 
 
-def test_cli_json_byte_identical(tmp_path):
-    """One fresh process and one in-process run of ``python -m symbolic --json`` give identical bytes."""
-    from symbolic.__main__ import main
-
+def test_cli_json_byte_identical(tmp_path, steps):
+    """A fresh process's ``--json`` output is byte-identical to this process's run_all() in the same format
+    (so two runs agree: run_all() is deterministic)."""
     path = tmp_path / "s0.json"
     proc = subprocess.run([sys.executable, "-m", "symbolic", "--json", str(path)], cwd=ROOT,
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert re.match(r"\[(verified as printed|verified after correction|fails|not verified)\] ch2\.", proc.stdout)
-    assert main(["--json", str(tmp_path / "s1.json")]) == 0
-    outs = [path.read_bytes(), (tmp_path / "s1.json").read_bytes()]
-    assert outs[0] == outs[1]
-    data = json.loads(outs[0])
-    assert [d["id"] for d in data] == [st.id for st in run_all()]
-    assert "/work" not in outs[0].decode()
+    here = (json.dumps([st.as_dict() for st in steps], sort_keys=True, indent=1) + "\n").encode()
+    assert path.read_bytes() == here
+    assert "/work" not in here.decode()
 
 
 def test_symbolic_imports_nothing_from_replication():
