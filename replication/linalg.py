@@ -5,9 +5,14 @@ placement.
 Conventions (used by every chapter):
 
 * **Rank tolerance.**  A singular value σ counts when σ > tol, with the absolute
-  threshold ``tol = rtol · σ_max`` and ``rtol = max(m, n) · eps`` by default (the
-  NumPy/MATLAB convention).  A caller may pass ``rtol``.  Every decision keeps the
-  singular values on either side of the threshold, so a reader sees how safe it was.
+  threshold ``tol = rtol · σ_max`` and ``rtol = DEFAULT_RTOL = 1e-10`` by default.  The
+  matrices decided here are products of the data with pseudo-inverses and projectors
+  (Σ, Ψ, I − L⁺L, …); their exact zeros come out as rounding of order 1e-14 relative,
+  which the NumPy/MATLAB threshold max(m, n)·eps·σ_max (≈ 1e-14) does not always
+  separate from structure; genuine singular values of the thesis data and of the test
+  systems are ≥ 1e-4 relative.  A caller may pass ``rtol``.  Every decision keeps the
+  singular values on either side of the threshold, so a reader sees how safe it was,
+  and the thesis examples are decided in exact arithmetic as well.
 * **Margin** of a rank decision: ``σ_r / max(σ_{r+1}, tol)`` where σ_r is the smallest
   singular value counted and σ_{r+1} the largest one not counted (absent for full rank).
   It is ≥ 1; a margin near 1 means the decision is fragile.
@@ -30,6 +35,8 @@ import sympy as sp
 from .errors import InvalidSystem, ObserverDoesNotExist
 
 EPS = np.finfo(float).eps
+#: default relative rank tolerance (module docstring)
+DEFAULT_RTOL = 1e-10
 #: relative tolerance deciding Re(λ) ≥ 0 for computed eigenvalues (see module docstring)
 EIG_RTOL = 1e-9
 #: relative threshold σ_ρ(λX − Y)/σ_1 below which a pencil loses rank at a computed
@@ -88,7 +95,7 @@ def rank_decision(M, rtol: float | None = None) -> RankDecision:
     if a.size == 0:
         return RankDecision(0, (m, n), 0.0, float("nan"), float("nan"))
     s = np.linalg.svd(a, compute_uv=False)
-    rel = max(m, n) * EPS if rtol is None else rtol
+    rel = max(DEFAULT_RTOL, max(m, n) * EPS) if rtol is None else rtol
     tol = rel * s[0] if s[0] > 0 else 0.0
     r = int(np.sum(s > tol)) if s[0] > 0 else 0
     kept = float(s[r - 1]) if r > 0 else float("nan")
@@ -107,11 +114,18 @@ def exact_matrix(M) -> sp.Matrix:
 
 
 def exact_rank(M) -> int:
-    """Rank over the rationals (sympy, exact)."""
+    """Rank over the rationals (sympy DomainMatrix over QQ, exact)."""
+    from sympy.polys.matrices import DomainMatrix
+
+    if isinstance(M, np.ndarray) and M.dtype.kind in "fiu" and np.all(M == np.round(M)):
+        a = np.atleast_2d(M)  # integer data (random systems): straight to ZZ, no string round trip
+        if 0 in a.shape:
+            return 0
+        return int(DomainMatrix([[sp.ZZ(int(x)) for x in r] for r in a], a.shape, sp.ZZ).convert_to(sp.QQ).rank())
     E = exact_matrix(M)
     if 0 in E.shape:
         return 0
-    return int(E.rank())
+    return int(DomainMatrix.from_Matrix(E).convert_to(sp.QQ).rank())
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import linalg
+from .errors import InvalidSystem
 from .systems import DescriptorSystem, NeutralSystem
 
 
@@ -19,10 +20,16 @@ def _ints(rng: np.random.Generator, shape, lo=-2, hi=2, zero_p=0.4) -> np.ndarra
     return a
 
 
+def _rank(M: np.ndarray) -> int:
+    """Rank of a small integer matrix (floating point is exact enough at these sizes and
+    entries; the systems themselves are analysed exactly where it matters)."""
+    return linalg.rank_decision(M).rank
+
+
 def full_row_rank(rng, rows: int, cols: int, tries: int = 50) -> np.ndarray:
     for _ in range(tries):
         M = _ints(rng, (rows, cols), zero_p=0.3)
-        if linalg.exact_rank(M) == rows:
+        if _rank(M) == rows:
             return M
     raise RuntimeError("could not draw a full-row-rank matrix")
 
@@ -34,7 +41,7 @@ def functional(rng, C: np.ndarray, p: int, r_tilde: int, N: int, tries: int = 50
         G = full_row_rank(rng, r_tilde, r) if r_tilde else np.zeros((0, r))
         L2 = _ints(rng, (p - r_tilde, N), zero_p=0.3)
         L = np.vstack([G @ C, L2])
-        if linalg.exact_rank(L) == p and linalg.exact_rank(np.vstack([C, L])) == r + p - r_tilde:
+        if _rank(L) == p and _rank(np.vstack([C, L])) == r + p - r_tilde:
             return L
     return None
 
@@ -67,3 +74,50 @@ def descriptor(rng: np.random.Generator, n: int, N: int, r: int, p: int, r_tilde
     A = _ints(rng, (n, N), zero_p=0.3)
     B = _ints(rng, (n, 1), zero_p=0.2)
     return DescriptorSystem.from_matrices(E, A, B, C, L)
+
+
+def unknown_input(rng: np.random.Generator, n: int, q: int, r: int, case: int, w_deficient: bool = False):
+    """A random system (6.1) → (6.2) for the special cases of §6.3.
+
+    case 1: L = I_{n+q}; case 2: Rank [C; L] = n + q; case 3: W of full column rank and a
+    general functional.  ``w_deficient`` makes W rank deficient (cases 1, 2), so that (6.58)
+    fails.
+    """
+    N = n + q
+    if not (1 <= q <= r <= N):
+        return None
+    for _ in range(30):
+        Ab = _ints(rng, (n, n), zero_p=0.3)
+        D = _ints(rng, (n, q), zero_p=0.3)
+        Cb = _ints(rng, (r, n), zero_p=0.3)
+        W = full_row_rank(rng, q, r).T if not w_deficient else np.zeros((r, q))
+        if w_deficient and q >= 1 and r >= 1:
+            W[:, 0] = _ints(rng, (r,), zero_p=0.3)
+        C = np.hstack([Cb, W])
+        if _rank(C) != r:
+            continue
+        if case == 1:
+            L = np.eye(N)
+        elif case == 2:
+            rt = int(rng.integers(0, r + 1))
+            G = full_row_rank(rng, rt, r) if rt else np.zeros((0, r))
+            L2 = None
+            for _ in range(30):
+                cand = _ints(rng, (N - r, N), zero_p=0.3)
+                if _rank(np.vstack([C, cand])) == N:
+                    L2 = cand
+                    break
+            if L2 is None:
+                continue
+            L = np.vstack([G @ C, L2])
+        else:
+            p = int(rng.integers(1, N + 1))
+            rt = int(rng.integers(max(0, r + p - N), min(r, p) + 1)) if max(0, r + p - N) <= min(r, p) else None
+            L = None if rt is None else functional(rng, C, p, rt, N)
+            if L is None:
+                continue
+        try:
+            return DescriptorSystem.from_unknown_input(Ab, np.ones((n, 1)), D, Cb, W, L)
+        except InvalidSystem:  # a draw violating a standing assumption (e.g. rank Cbar): draw again
+            continue
+    return None

@@ -17,7 +17,31 @@ from . import linalg
 from .errors import InvalidSystem
 
 
-def _mat(M, name: str, rows: int | None = None, cols: int | None = None) -> tuple[np.ndarray, sp.Matrix]:
+class _LazyExact(dict):
+    """Exact rational copies of a system's matrices, converted on first use (random
+    campaigns never need them; the thesis examples do)."""
+
+    def __init__(self, floats: dict, given: dict):
+        super().__init__()
+        self._floats, self._given = floats, given
+
+    def __missing__(self, key):
+        g = self._given.get(key)
+        a = self._floats[key]
+        val = g if g is not None else (linalg.exact_matrix(a) if a.size else sp.zeros(*a.shape))
+        self[key] = val
+        return val
+
+    def copy_with(self, key, floats_value, exact_value=None):
+        floats = dict(self._floats)
+        floats[key] = floats_value
+        given = {k: v for k, v in self._given.items() if k != key}
+        if exact_value is not None:
+            given[key] = exact_value
+        return _LazyExact(floats, given)
+
+
+def _mat(M, name: str, rows: int | None = None, cols: int | None = None) -> tuple[np.ndarray, sp.Matrix | None]:
     if isinstance(M, sp.MatrixBase):
         exact = sp.Matrix(M)
         a = np.array(exact.evalf(), dtype=float).reshape(exact.shape)
@@ -33,8 +57,6 @@ def _mat(M, name: str, rows: int | None = None, cols: int | None = None) -> tupl
         raise InvalidSystem(f"{name}: expected {cols} columns, got {a.shape[1]} (shape {a.shape[0]}x{a.shape[1]})")
     if not np.all(np.isfinite(a)):
         raise InvalidSystem(f"{name}: contains NaN or Inf entries")
-    if exact is None:
-        exact = linalg.exact_matrix(a) if a.size else sp.zeros(*a.shape)
     return a, exact
 
 
@@ -81,7 +103,8 @@ class NeutralSystem:
         L_, Lx = _mat(L, "L", None, n)
         _full_row_rank(C_, "C", "of Section 3.2")
         _full_row_rank(L_, "L", "of Section 3.2")
-        return cls(E_, A_, Ad_, F_, B_, C_, L_, dict(E=Ex, A=Ax, Ad=Adx, F=Fx, B=Bx, C=Cx, L=Lx))
+        floats = dict(E=E_, A=A_, Ad=Ad_, F=F_, B=B_, C=C_, L=L_)
+        return cls(E_, A_, Ad_, F_, B_, C_, L_, _LazyExact(floats, dict(E=Ex, A=Ax, Ad=Adx, F=Fx, B=Bx, C=Cx, L=Lx)))
 
     @property
     def n(self) -> int:
@@ -102,9 +125,7 @@ class NeutralSystem:
     def with_L(self, L) -> "NeutralSystem":
         """The same plant with another functional (used when L is brought to the form (3.9))."""
         L_, Lx = _mat(L, "L", None, self.n)
-        ex = dict(self.exact)
-        ex["L"] = Lx
-        return NeutralSystem(self.E, self.A, self.Ad, self.F, self.B, self.C, L_, ex)
+        return NeutralSystem(self.E, self.A, self.Ad, self.F, self.B, self.C, L_, self.exact.copy_with("L", L_, Lx))
 
 
 @dataclass(frozen=True)
@@ -132,7 +153,8 @@ class DescriptorSystem:
         _full_row_rank(E_, "E", "of (6.2)/(6.25)")
         _full_row_rank(C_, "C", "of Section 6.2")
         _full_row_rank(L_, "L", "of Section 6.2")
-        return cls(E_, A_, B_, C_, L_, dict(E=Ex, A=Ax, B=Bx, C=Cx, L=Lx))
+        floats = dict(E=E_, A=A_, B=B_, C=C_, L=L_)
+        return cls(E_, A_, B_, C_, L_, _LazyExact(floats, dict(E=Ex, A=Ax, B=Bx, C=Cx, L=Lx)))
 
     @classmethod
     def from_unknown_input(cls, Abar, B, D, Cbar, W, L) -> "DescriptorSystem":
@@ -148,12 +170,14 @@ class DescriptorSystem:
         _full_row_rank(Cb, "Cbar", "of (6.1)")
         if Cb.shape[0] < q:
             raise InvalidSystem(f"(6.1) assumes r >= q: r = {Cb.shape[0]} outputs, q = {q} unknown inputs")
-        E = sp.Matrix.hstack(sp.eye(n), sp.zeros(n, q))
-        A = sp.Matrix.hstack(Abx, Dx)
-        C = sp.Matrix.hstack(Cbx, Wx)
-        _, Bx = _mat(B, "B", n)
-        _, Lx = _mat(L, "L", None, n + q)
-        return cls.from_matrices(E, A, Bx, C, Lx)
+        B_, Bx = _mat(B, "B", n)
+        L_, Lx = _mat(L, "L", None, n + q)
+        E = np.hstack([np.eye(n), np.zeros((n, q))])
+        sysd = cls.from_matrices(E, np.hstack([Ab, D_]), B_, np.hstack([Cb, W_]), L_)
+        given = {"B": Bx, "L": Lx}
+        if all(x is not None for x in (Abx, Dx, Cbx, Wx)):
+            given.update(A=sp.Matrix.hstack(Abx, Dx), C=sp.Matrix.hstack(Cbx, Wx), E=sp.Matrix(E.astype(int)))
+        return cls(sysd.E, sysd.A, sysd.B, sysd.C, sysd.L, _LazyExact(sysd.exact._floats, given))
 
     @property
     def n(self) -> int:
@@ -174,6 +198,4 @@ class DescriptorSystem:
 
     def with_L(self, L) -> "DescriptorSystem":
         L_, Lx = _mat(L, "L", None, self.N)
-        ex = dict(self.exact)
-        ex["L"] = Lx
-        return DescriptorSystem(self.E, self.A, self.B, self.C, L_, ex)
+        return DescriptorSystem(self.E, self.A, self.B, self.C, L_, self.exact.copy_with("L", L_, Lx))

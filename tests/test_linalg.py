@@ -31,7 +31,7 @@ def test_rank_decision_reports_both_sides_of_the_gap():
     M = np.diag([3.0, 1.0, 1e-17])
     d = linalg.rank_decision(M)
     assert d.rank == 2 and d.sigma_kept == pytest.approx(1.0) and d.sigma_dropped == pytest.approx(1e-17)
-    assert d.margin > 1e12
+    assert d.margin == pytest.approx(1.0 / d.tol)  # sigma_r over the threshold, which exceeds sigma_r+1
     full = linalg.rank_decision(np.eye(3))
     assert full.rank == 3 and np.isnan(full.sigma_dropped)
 

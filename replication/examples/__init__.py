@@ -3,4 +3,5 @@
 #: chapter id -> module with run() -> ChapterResult
 CHAPTERS = {
     "ch3": "replication.examples.ch3_neutral",
+    "ch6": "replication.examples.ch6_seventh_order",
 }

@@ -46,3 +46,100 @@ def matrix_claim(value, exact=None, **kw) -> Recomputed:
 
 def campaign_line(tally: dict) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(tally.items()))
+
+
+# ------------------------------------------------ shared by the worked examples
+def cond_claim(c) -> Recomputed:
+    """A 'condition holds' claim from an evaluated Condition (float and exact)."""
+    ex = "" if c.exact_holds is None else f"; exact: {'holds' if c.exact_holds else 'fails'}"
+    shown = f"{'holds' if c.holds else 'fails'} (rank {c.lhs_rank} vs {c.rhs_rank}{ex})"
+    agree = c.exact_holds is None or c.exact_holds == c.holds
+    return Recomputed(bool(c.holds) and c.exact_holds is not False, display=shown,
+                      note=None if agree else "float and exact decisions disagree")
+
+
+def error_simulation(design, e0, t_end: float, h: float):
+    """The error equations (3.21)/(6.20) in the partitioned coordinates: e' = N e + Γ sgn(e_y)."""
+    from ..simulate.sliding import simulate_sliding
+
+    rt = design.r_tilde
+    K = np.hstack([np.eye(rt), np.zeros((rt, design.N.shape[0] - rt))])
+    return simulate_sliding(design.N_blocks, design.Q @ design.Gamma, K, e0, t_end, h)
+
+
+def reaching_time_bound(design, sim) -> tuple[float, float]:
+    """Theorem 1 (Ch. 3 and 6): t_s ≤ ‖e_y(0)‖/η, with η from the reaching condition
+    e_yᵀ e_y' = e_yᵀ(N11 e_y + N12 e_1) − γ‖e_y‖₁ ≤ −(γ − sup‖N11 e_y + N12 e_1‖)‖e_y‖ along
+    the computed trajectory before t_s."""
+    rt = design.r_tilde
+    gamma = -(design.Q @ design.Gamma)[0, 0]
+    ts = sim.reaching_times[0]
+    before = sim.t <= (ts if np.isfinite(ts) else sim.t[-1])
+    drift = np.abs(sim.x[before] @ design.N_blocks[:rt].T).max() if before.any() else 0.0
+    eta = gamma - drift
+    ey0 = float(np.linalg.norm(sim.x[0, :rt]))
+    return eta, (ey0 / eta if eta > 0 else np.inf)
+
+
+def sliding_claims(ch: str, fig: str, design, sim, e0, gamma: float, t_end: float, assumption: str) -> dict:
+    """The three behaviour claims of Figs. 3.1/6.1: finite-time reaching, Theorem 1's
+    bound, convergence of e while N is not Hurwitz."""
+    from ..claims import fmt_num
+
+    ts = sim.reaching_times[0]
+    after = sim.t > ts
+    ey_after = float(np.max(np.abs(sim.s[after]))) if after.any() else float("nan")
+    eta, bound = reaching_time_bound(design, sim)
+    e_end = float(np.linalg.norm(sim.x[-1]))
+    printed_bound = ("Theorem 1 prints the bound as ||G y(0) - M z^(0)||/eta; M is p x r and z^ has p entries, so "
+                     "M z^(0) is undefined (here p = {p}, r = {r}): the bound is read as ||e_y(0)||/eta = "
+                     "||K z^(0) - G y(0)||/eta, with eta from the reaching condition along the trajectory.")
+    return {
+        f"{ch}.{fig}_finite_time": Recomputed(
+            bool(np.isfinite(ts) and ts < t_end and ey_after <= 1e-12),
+            display=f"t_s = {fmt_num(ts)} s from e(0) = ({fmt_num(e0[0])}, {fmt_num(e0[1])}); "
+                    f"max |e_y| after t_s = {ey_after:.1e}", depends_on=(assumption,)),
+        f"{ch}.thm1_reaching_bound": Recomputed(
+            bool(ts <= bound * (1 + 1e-9)),
+            display=f"t_s = {fmt_num(ts)} s <= ||e_y(0)||/eta = {fmt_num(bound)} s (eta = {fmt_num(eta)})",
+            depends_on=(assumption,),
+            note=printed_bound.format(p=design.N.shape[0], r=design.M.shape[1])),
+        f"{ch}.{fig}_convergence": _convergence_claim(design, sim, ts, ey_after, t_end, assumption),
+    }
+
+
+def _convergence_claim(design, sim, ts, ey_after, t_end, assumption) -> Recomputed:
+    """e → 0 while sliding: e_y ≡ 0 after t_s, and ‖e_1‖ decays at least as fast as
+    exp(α (t − t_s)) with α = max Re eig(N22) < 0 (the reduced dynamics (3.23)/(6.22))."""
+    rt = design.r_tilde
+    alpha = float(np.max(np.real(design.n22_eigenvalues))) if design.N.shape[0] > rt else -np.inf
+    after = sim.t >= ts
+    if not after.any() or not np.isfinite(ts):
+        return Recomputed(False, display="never reaches the surface", depends_on=(assumption,))
+    e1 = np.linalg.norm(sim.x[after][:, rt:], axis=1)
+    tt = sim.t[after]
+    envelope = e1[0] * np.exp(alpha * (tt - tt[0])) * (1 + 1e-6) + 1e-14
+    ok = bool(alpha < 0 and ey_after <= 1e-12 and np.all(e1 <= envelope))
+    return Recomputed(ok, display=f"||e({t_end:g} s)|| = {np.linalg.norm(sim.x[-1]):.1e}; on the surface ||e_1|| <= "
+                                  f"||e_1(t_s)|| exp({alpha:.4g} (t - t_s)), alpha = max Re eig(N22)",
+                      depends_on=(assumption,))
+
+
+def fmt_matrix(M) -> str:
+    from ..claims import fmt_num
+
+    M = np.atleast_2d(np.asarray(M, dtype=float))
+    return "[" + "; ".join(" ".join(fmt_num(x) for x in r) for r in M) + "]"
+
+
+def exact_agreement_finding(conds, where: str) -> str:
+    """One paragraph on float vs exact decisions of the conditions (computed, not asserted)."""
+    done = [c for c in conds if c.exact_holds is not None]
+    bad = [c.label for c in done if c.exact_holds != c.holds]
+    undecided = [c.label for c in conds if c.exact_holds is None]
+    text = (f"**Exact arithmetic.** The quantities of {where} were also computed over the rationals (sympy); "
+            f"{len(done)} condition(s) ({', '.join(c.label for c in done)}) were decided exactly: "
+            + ("all agree with the floating-point decision." if not bad else f"DISAGREEMENT with floating point for {', '.join(bad)}."))
+    if undecided:
+        text += f" Decided in floating point only: {', '.join(undecided)}."
+    return text

@@ -16,7 +16,8 @@ from ..observers import neutral
 from ..simulate.neutral_dde import difference_operator_radius, simulate_neutral
 from ..simulate.sliding import simulate_sliding
 from ..systems import NeutralSystem
-from ._common import Assumption, ChapterResult, FigureSpec, campaign_line, matrix_claim
+from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim as shared_cond_claim,
+                      error_simulation, exact_agreement_finding, fmt_matrix, matrix_claim, sliding_claims)
 
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
@@ -65,27 +66,6 @@ def system() -> NeutralSystem:
     return NeutralSystem.from_matrices(**DATA)
 
 
-def error_simulation(design: neutral.NeutralDesign, e0=E0, t_end=T_END, h=H_STEP):
-    """The error equation (3.21) in the partitioned coordinates: e' = N e + Γ sgn(e_y)."""
-    rt = design.r_tilde
-    Gam = design.Q @ design.Gamma
-    K = np.hstack([np.eye(rt), np.zeros((rt, design.system.p - rt))])
-    return simulate_sliding(design.N_blocks, Gam, K, e0, t_end, h)
-
-
-def reaching_time_bound(design: neutral.NeutralDesign, sim) -> tuple[float, float]:
-    """Theorem 1: t_s ≤ ‖e_y(0)‖/η with η from the reaching condition (3.20) along the
-    computed trajectory: e_yᵀ e_y' = e_yᵀ(N11 e_y + N12 e_1) − γ‖e_y‖₁ ≤ −(γ − sup‖N11 e_y + N12 e_1‖)‖e_y‖."""
-    rt = design.r_tilde
-    Nb = design.N_blocks
-    gamma = -(design.Q @ design.Gamma)[0, 0]
-    before = sim.t <= (sim.reaching_times[0] if np.isfinite(sim.reaching_times[0]) else sim.t[-1])
-    drift = np.abs(sim.x[before] @ Nb[:rt].T).max() if before.any() else 0.0
-    eta = gamma - drift
-    ey0 = float(np.linalg.norm(sim.x[0, :rt]))
-    return eta, (ey0 / eta if eta > 0 else np.inf)
-
-
 def plant_simulation(design: neutral.NeutralDesign, tau=TAU, t_end=T_END, h=H_STEP):
     """Plant (3.1) by the method of steps, observer (3.2) by the sliding-mode integrator."""
     s = design.system
@@ -107,6 +87,21 @@ def plant_simulation(design: neutral.NeutralDesign, tau=TAU, t_end=T_END, h=H_ST
     Z, Y = X @ s.L.T, X @ s.C.T
     zhat = obs.x + Y @ design.M.T
     return dict(t=obs.t, z=Z, zhat=zhat, e=zhat - Z, obs=obs, sol=sol)
+
+
+def neutral_chain_root(sys_: NeutralSystem, tau: float, k: int = 10) -> tuple[complex, int]:
+    """A characteristic root of (3.1), det(sẼ − Ã − Ã_d e^{−sτ} − s F̃ e^{−sτ}) = 0, found by
+    Newton's method (scipy.optimize.newton) from the asymptote s = (ln ρ + i 2πk)/τ of the
+    neutral chain (ρ = spectral radius of Ẽ⁻¹F̃)."""
+    from scipy.optimize import newton
+
+    rho = difference_operator_radius(sys_.E, sys_.F)
+
+    def char(s):
+        return np.linalg.det(s * sys_.E - sys_.A - sys_.Ad * np.exp(-s * tau) - s * sys_.F * np.exp(-s * tau))
+
+    s0 = complex(np.log(rho), 2 * np.pi * k) / tau
+    return complex(newton(char, s0, tol=1e-13, maxiter=100)), k
 
 
 def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
@@ -141,7 +136,7 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
 
 
 def _fmt_system(s: NeutralSystem) -> str:
-    f = lambda M: "[" + "; ".join(" ".join(fmt_num(x) for x in r) for r in M) + "]"
+    f = fmt_matrix
     return f"E={f(s.E)}, A={f(s.A)}, Ad={f(s.Ad)}, F={f(s.F)}, C={f(s.C)}, L={f(s.L)}"
 
 
@@ -153,10 +148,7 @@ def run() -> ChapterResult:
     rc: dict[str, Recomputed] = {}
 
     def cond_claim(label):
-        c = conds[label]
-        shown = f"{'holds' if c.holds else 'fails'} (rank {c.lhs_rank} vs {c.rhs_rank}; exact: {'holds' if c.exact_holds else 'fails'})"
-        return Recomputed(c.holds and bool(c.exact_holds), display=shown,
-                          note=None if c.exact_holds == c.holds else "float and exact decisions disagree")
+        return shared_cond_claim(conds[label])
 
     rc["ch3.cond_3_24"] = cond_claim("(3.24)")
     rc["ch3.G"] = matrix_claim(des.G, ex["G"])
@@ -188,28 +180,8 @@ def run() -> ChapterResult:
                                                  f"max Re eig(N) = {fmt_num(max(eigN.real))}")
 
     # Figure 3.1: the error equation
-    sim = error_simulation(des)
-    ts = sim.reaching_times[0]
-    after = sim.t > ts
-    ey_after = float(np.max(np.abs(sim.s[after]))) if after.any() else np.nan
-    exact_ts = abs(E0[0]) / GAMMA1
-    rc["ch3.fig31_finite_time"] = Recomputed(
-        bool(np.isfinite(ts) and ts < T_END and ey_after <= 1e-12),
-        display=f"t_s = {fmt_num(ts)} s (exact |e_y(0)|/0.3 = {fmt_num(exact_ts)} s); max |e_y| after t_s = {fmt_num(ey_after, 2)}",
-        depends_on=("ch3.e0",))
-    eta, bound = reaching_time_bound(des, sim)
-    rc["ch3.thm1_reaching_bound"] = Recomputed(
-        bool(ts <= bound * (1 + 1e-9)),
-        display=f"t_s = {fmt_num(ts)} s <= ||e_y(0)||/eta = {fmt_num(bound)} s (eta = {fmt_num(eta)})",
-        depends_on=("ch3.e0",),
-        note=("Theorem 1 prints the bound as ||G y(0) - M z^(0)||/eta; M is 2x1 and z^ has 2 entries, so M z^(0) is "
-              "undefined: the bound is read as ||e_y(0)||/eta = ||K z^(0) - G y(0)||/eta, with eta from (3.20) along "
-              "the trajectory. Here N11 = N12 = 0, so (3.20) holds for every eta < 0.3 and the bound is attained."))
-    e_end = float(np.linalg.norm(sim.x[-1]))
-    rc["ch3.fig31_convergence"] = Recomputed(
-        bool(e_end < 1e-9 and ey_after <= 1e-12),
-        display=f"||e(10 s)|| = {fmt_num(e_end, 3)}, e_1 decays as exp(-4 t) on the surface",
-        depends_on=("ch3.e0",))
+    sim = error_simulation(des, E0, T_END, H_STEP)
+    rc.update(sliding_claims("ch3", "fig31", des, sim, E0, GAMMA1, T_END, "ch3.e0"))
 
     # Theorem 2 on random systems
     camp = theorem_campaign()
@@ -228,18 +200,23 @@ def run() -> ChapterResult:
     rho = difference_operator_radius(sys_.E, sys_.F)
     e_full_vs_err = float(np.max(np.abs(full["e"] - (sim.x @ des.Q.T)))) if len(full["t"]) == len(sim.t) else float("nan")
     zmax = float(np.max(np.abs(full["z"])))
+    sol = full["sol"]
+    jumps = [float(np.linalg.norm(sol.dx(float(k) * TAU) - sol.dx_left(float(k) * TAU))) for k in range(int(T_END / TAU))]
+    root, k_chain = neutral_chain_root(sys_, TAU, k=10)
     findings = [
         f"**The example plant is not stable as a neutral system.** The difference operator x̃(t) − Ẽ⁻¹F̃ x̃(t − τ) has "
-        f"spectral radius ρ(Ẽ⁻¹F̃) = {fmt_num(rho)} > 1, so for every delay τ > 0 the characteristic roots form a chain with "
-        f"Re s → ln({fmt_num(rho)})/τ = {fmt_num(np.log(rho) / TAU)} s⁻¹ (τ = {fmt_num(TAU)} s): the plant's state grows "
-        f"without bound whatever the input (max |z| over 10 s: {fmt_num(zmax, 3)}), and its derivative jumps at t = 0 "
-        f"are amplified by {fmt_num(rho)} at every multiple of τ. The thesis does not say so. The observer is unaffected: "
-        "its error equation (3.21) does not involve the plant, so ẑ − z → 0 while z itself diverges.",
+        f"spectral radius ρ(Ẽ⁻¹F̃) = {fmt_num(rho)} > 1, so for every delay τ > 0 the characteristic roots of (3.1) form a "
+        f"chain with Re s → ln({fmt_num(rho)})/τ > 0: the open-loop plant is unstable for every τ. "
+        f"With τ = {fmt_num(TAU)} s, Newton's method started on the asymptote finds the characteristic root "
+        f"s = {fmt_num(root.real)} {'+' if root.imag >= 0 else '-'} {fmt_num(abs(root.imag))}i (chain index {k_chain}; "
+        f"ln 2/τ = {fmt_num(np.log(rho) / TAU)}). In the simulation the jump of x̃' at t = 0 "
+        f"({fmt_num(jumps[0], 3)}) reappears at every multiple of τ, multiplied by F̃: "
+        f"|Δx̃'(kτ)| = {', '.join(fmt_num(x, 3) for x in jumps)} for k = 0…{len(jumps) - 1}. The thesis does not say so. "
+        "The observer is unaffected: its error equation (3.21) does not involve the plant, so ẑ − z → 0 while z grows.",
         f"**Full simulation agrees with the error equation.** Simulating (3.1) by the method of steps and the observer (3.2) "
         f"with J_d y(t − τ) and the sgn term, the error ẑ − z coincides with the solution of (3.21) from the same e(0) to "
         f"{fmt_num(e_full_vs_err, 2)} (max abs over 10 s), and sliding starts at t = {fmt_num(full['obs'].reaching_times[0])} s.",
-        f"**Exact arithmetic.** All quantities of §3.4 were also computed over the rationals (sympy); Conditions "
-        f"(3.24), (3.25), (3.42), (3.52) were decided exactly, with the same outcome as in floating point.",
+        exact_agreement_finding(conds.values(), "§3.4"),
     ]
     figures = [
         FigureSpec("fig3_1", "Figure 3.1 regenerated: error trajectories e_y(t), e_1(t) of the §3.4 observer with "

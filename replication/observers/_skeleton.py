@@ -185,14 +185,15 @@ def _drop_rounding(Gj, S, Sp, Phi):
 
     In floating point (I − ΣΣ⁺)Φ carries an error of about eps·cond(Σ)·‖Φ‖ even when it
     is exactly zero (as G2 in §3.4 and §6.4).  Singular values below
-    ``max(shape Σ) · eps · cond(Σ) · max(‖Φ‖, 1)`` are therefore structure-free; the exact
-    computation for the thesis data confirms these zeros.
+    ``max(DEFAULT_RTOL, 100 · eps · cond(Σ)) · max(‖Φ‖, 1)`` are therefore taken as
+    rounding (the same relative level as the rank tolerance); the exact computation for
+    the thesis data confirms these zeros.
     """
     if Gj.size == 0:
         return Gj
     s_sig = np.linalg.svd(S, compute_uv=False) if S.size else np.zeros(1)
     cond = s_sig[0] * np.linalg.norm(Sp, 2) if S.size and s_sig[0] > 0 else 1.0
-    thr = max(S.shape) * linalg.EPS * max(cond, 1.0) * max(np.linalg.norm(Phi, 2), 1.0)
+    thr = max(linalg.DEFAULT_RTOL, 100 * linalg.EPS * max(cond, 1.0)) * max(np.linalg.norm(Phi, 2), 1.0)
     U, sv, Vt = np.linalg.svd(Gj, full_matrices=False)
     sv = np.where(sv > thr, sv, 0.0)
     return (U * sv) @ Vt
@@ -233,6 +234,106 @@ def solve_skeleton(inp: SkeletonInput, ops, *, poles=None, Z1=None, Z2=None, rto
     N = block(ops, [[F[0][0] - Z1 @ G[0], F[0][1] - Z1 @ G[1]],
                     [F[1][0] - Z2 @ G[0], F[1][1] - Z2 @ G[1]]])
     return SkeletonResult(F[0][0], F[0][1], F[1][0], F[1][1], G[0], G[1], Z1, Z2, X1, X2, N, Sp, placement)
+
+
+def theorem2_conditions(b, bx, labels, what, *, l2row_in_condition2: bool = False) -> list[Condition]:
+    """Theorem 2's Conditions 1 and 2 in the printed shape ((3.24)/(3.25), (3.42)/(3.52),
+    (6.23)/(6.24)), from row blocks ``core``, ``L2A`` = [L2 A_u …], ``L2row`` = [L2 0 …] and
+    the pencil row s·``sX`` + ``s0`` = [sL2 − L2 A_u … −L2]:
+
+        rank [L2A; core; L2row] = rank [core; L2row]
+        rank [s·sX + s0; core (; L2row)] = rank [core; L2row]   for all Re s ≥ 0.
+
+    ``l2row_in_condition2`` reproduces (6.24), whose printed LHS also contains the row
+    [L2 0]; (3.25) does not.  ``bx`` holds the same blocks in exact arithmetic (or None).
+    """
+    from ..conditions import crhp_rank_equality, rank_equality
+
+    def parts(bb, V, Z):
+        rhs = V(bb["core"], bb["L2row"])
+        lhs1 = V(bb["core"], bb["L2A"], bb["L2row"])
+        rows2 = [bb["core"], bb["L2row"]] if l2row_in_condition2 else [bb["core"]]
+        X = V(bb["sX"], *[Z(*r.shape) for r in rows2])
+        Y = -V(bb["s0"], *rows2)
+        return rhs, lhs1, X, Y
+
+    rhs, lhs1, X, Y = parts(b, lambda *M: np.vstack(M), lambda m, n: np.zeros((m, n)))
+    kw1, kw2 = {}, {}
+    if bx is not None:
+        erhs, elhs1, eX, eY = parts(bx, sp.Matrix.vstack, sp.zeros)
+        kw1 = dict(lhs_exact=elhs1, rhs_exact=erhs)
+        kw2 = dict(X_exact=eX, Y_exact=eY, rhs_exact=erhs)
+    c1 = rank_equality(labels[0], f"Theorem 2 Condition 1 ({what})", lhs1, rhs, **kw1)
+    c2 = crhp_rank_equality(labels[1], f"Theorem 2 Condition 2 ({what}), for all Re s >= 0", X, Y, rhs, **kw2)
+    return [c1, c2]
+
+
+@dataclass(frozen=True)
+class DesignBase:
+    """What every sliding mode functional observer design holds (Ch. 3 and Ch. 6 names).
+
+    The observer matrices refer to the functional z = L x as given; when L had to be
+    brought to the form (3.9)/(6.9) (``Q`` ≠ I), the thesis' block quantities (F11 … G2,
+    Z1, Z2 and the blocks of N) refer to Q z and the observer matrices are mapped back.
+    """
+
+    Q: np.ndarray
+    G: np.ndarray
+    r_tilde: int
+    N: np.ndarray
+    J: np.ndarray
+    H: np.ndarray
+    M: np.ndarray
+    P: np.ndarray
+    T: np.ndarray
+    K: np.ndarray
+    Gamma: np.ndarray
+    F11: np.ndarray
+    F12: np.ndarray
+    F21: np.ndarray
+    F22: np.ndarray
+    G1: np.ndarray
+    G2: np.ndarray
+    Z1: np.ndarray
+    Z2: np.ndarray
+    requested_poles: tuple
+    achieved_poles: tuple
+    fixed_modes: tuple
+    placement_method: str
+
+    @property
+    def N_blocks(self) -> np.ndarray:
+        """N in the partitioned coordinates of (3.13b)/(6.13b): Q N Qᵀ."""
+        return self.Q @ self.N @ self.Q.T
+
+    @property
+    def n22_eigenvalues(self) -> np.ndarray:
+        rt = self.r_tilde
+        return np.linalg.eigvals(self.N_blocks[rt:, rt:])
+
+    def observer_matrices(self) -> dict:
+        names = ("N", "J", "H", "M", "P", "K", "Gamma", "G", "Q", "F11", "F12", "F21", "F22", "G1", "G2", "Z1", "Z2")
+        return {k: getattr(self, k) for k in names}
+
+
+def assemble(part: Partition, res: SkeletonResult, X: dict, B, gamma: float, p: int) -> dict:
+    """Steps 8–10: J from T = J − N M ((3.33), (6.36c,e)), H = P B ((3.18), (6.17)),
+    K = [I 0] ((3.11), (6.11)), Γ = [Γ1; 0] with Γ1 = −γ I; everything mapped back by Qᵀ.
+    ``X`` holds the named column blocks of [X1; X2] (at least M, T, P)."""
+    N = res.N
+    J = X["T"] + N @ X["M"]
+    H = X["P"] @ B
+    rt = part.r_tilde
+    K = np.hstack([np.eye(rt), np.zeros((rt, p - rt))])
+    Gamma = np.vstack([-gamma * np.eye(rt), np.zeros((p - rt, rt))])
+    Q, back = part.Q, part.Q.T
+    pl = res.placement
+    out = dict(Q=Q, G=part.G, r_tilde=rt, N=back @ N @ Q, J=back @ J, H=back @ H, M=back @ X["M"], P=back @ X["P"],
+               T=back @ X["T"], K=K @ Q, Gamma=back @ Gamma, F11=res.F11, F12=res.F12, F21=res.F21, F22=res.F22,
+               G1=res.G1, G2=res.G2, Z1=res.Z1, Z2=res.Z2, requested_poles=pl.requested, achieved_poles=pl.achieved,
+               fixed_modes=pl.fixed_modes, placement_method=pl.method)
+    extra = {k: back @ v for k, v in X.items() if k not in ("M", "T", "P")}
+    return out, extra
 
 
 def require(cond: Condition, message: str, design=None) -> None:

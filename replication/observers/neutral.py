@@ -20,11 +20,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import linalg
-from ..conditions import Condition, crhp_rank_equality, detectable, rank_equality
+from ..conditions import Condition
 from ..errors import InvalidSystem, ObserverDoesNotExist
 from ..systems import NeutralSystem
-from ._skeleton import (ExactOps, FloatOps, Partition, SkeletonInput, block, partition_L,
-                        reduced_conditions, solve_skeleton)
+from ._skeleton import (DesignBase, ExactOps, FloatOps, Partition, SkeletonInput, assemble, block, partition_L,
+                        reduced_conditions, solve_skeleton, theorem2_conditions)
 
 KIND = "neutral"
 
@@ -103,26 +103,6 @@ def _descriptor_blocks(sys: NeutralSystem, L2t, ops):
                 s0=block(ops, [[-L2 @ Au, Z(k, 2 * n), -L2]]))
 
 
-def _printed_conditions(b, bx, labels, what) -> list[Condition]:
-    """Condition 1 and 2 in the printed shape: rank [L2A; core; L2row] = rank [core; L2row]
-    and rank [s·sX + s0; core] = rank [core; L2row] for all Re s ≥ 0."""
-    vs = np.vstack
-    rhs = vs([b["core"], b["L2row"]])
-    lhs1 = vs([b["core"], b["L2A"], b["L2row"]])
-    X = vs([b["sX"], np.zeros_like(b["core"])])
-    Y = -vs([b["s0"], b["core"]])
-    kw1, kw2 = {}, {}
-    if bx is not None:
-        import sympy as sp
-        V = sp.Matrix.vstack
-        kw1 = dict(lhs_exact=V(bx["core"], bx["L2A"], bx["L2row"]), rhs_exact=V(bx["core"], bx["L2row"]))
-        kw2 = dict(X_exact=V(bx["sX"], sp.zeros(*bx["core"].shape)), Y_exact=-V(bx["s0"], bx["core"]),
-                   rhs_exact=V(bx["core"], bx["L2row"]))
-    c1 = rank_equality(labels[0], f"Theorem 2 Condition 1 ({what})", lhs1, rhs, **kw1)
-    c2 = crhp_rank_equality(labels[1], f"Theorem 2 Condition 2 ({what}), for all Re s >= 0", X, Y, rhs, **kw2)
-    return [c1, c2]
-
-
 def conditions(sys: NeutralSystem, *, exact: bool = False, rtol=None) -> list[Condition]:
     """Theorem 2 as printed ((3.24), (3.25)), its descriptor forms ((3.42), (3.52)) and
     the reduced forms the algorithm uses ((3.41), (3.51) with dimension p − r̃)."""
@@ -131,10 +111,10 @@ def conditions(sys: NeutralSystem, *, exact: bool = False, rtol=None) -> list[Co
     out = []
     bt = _tilde_blocks(sys, part.L2, fops)
     btx = _tilde_blocks(sys, _exact_L2(sys, part), ExactOps) if exact else None
-    out += _printed_conditions(bt, btx, ("(3.24)", "(3.25)"), "as printed, tilde matrices")
+    out += theorem2_conditions(bt, btx, ("(3.24)", "(3.25)"), "as printed, tilde matrices")
     bd = _descriptor_blocks(sys, part.L2, fops)
     bdx = _descriptor_blocks(sys, _exact_L2(sys, part), ExactOps) if exact else None
-    out += _printed_conditions(bd, bdx, ("(3.42)", "(3.52)"), "descriptor form")
+    out += theorem2_conditions(bd, bdx, ("(3.42)", "(3.52)"), "descriptor form")
     inp, _ = skeleton_input(sys, part.r_tilde, fops, L=part.Q @ sys.L)
     out += list(reduced_conditions(inp, ("(3.41)", "(3.51)"), rtol))
     return out
@@ -148,54 +128,16 @@ def _exact_L2(sys, part: Partition):
 
 # --------------------------------------------------------------- the design
 @dataclass(frozen=True)
-class NeutralDesign:
-    """A designed observer (3.2) for the functional z = L̃ x̃, in the coordinates of z.
+class NeutralDesign(DesignBase):
+    """A designed observer (3.2) for z = L̃ x̃ (see :class:`DesignBase`), with J_d."""
 
-    When L̃ had to be brought to the form (3.9) (``Q`` ≠ I), the thesis' block quantities
-    (F11 … G2, Z1, Z2 and the blocks of N) refer to the functional Q z; the observer
-    matrices N, J, Jd, H, M, P, Gamma are mapped back to z.
-    """
-
-    system: NeutralSystem
-    Q: np.ndarray
-    G: np.ndarray
-    r_tilde: int
-    N: np.ndarray
-    J: np.ndarray
-    Jd: np.ndarray
-    H: np.ndarray
-    M: np.ndarray
-    P: np.ndarray
-    T: np.ndarray
-    K: np.ndarray
-    Gamma: np.ndarray
-    F11: np.ndarray
-    F12: np.ndarray
-    F21: np.ndarray
-    F22: np.ndarray
-    G1: np.ndarray
-    G2: np.ndarray
-    Z1: np.ndarray
-    Z2: np.ndarray
-    conditions: tuple[Condition, ...]
-    requested_poles: tuple[complex, ...]
-    achieved_poles: tuple[complex, ...]
-    fixed_modes: tuple[complex, ...]
-    placement_method: str
-    Sigma: np.ndarray = field(repr=False)
-    Psi: np.ndarray = field(repr=False)
+    system: NeutralSystem = field(default=None, repr=False)
+    Jd: np.ndarray = None
+    conditions: tuple = ()
+    Sigma: np.ndarray = field(default=None, repr=False)
+    Psi: np.ndarray = field(default=None, repr=False)
 
     kind = KIND
-
-    @property
-    def N_blocks(self) -> np.ndarray:
-        """N in the partitioned coordinates of (3.13b): Q N Qᵀ."""
-        return self.Q @ self.N @ self.Q.T
-
-    @property
-    def n22_eigenvalues(self) -> np.ndarray:
-        rt = self.r_tilde
-        return np.linalg.eigvals(self.N_blocks[rt:, rt:])
 
     def residuals(self) -> dict[str, float]:
         """Theorem 1's equations (3.16)–(3.19), evaluated from the matrices (not stored)."""
@@ -214,10 +156,8 @@ class NeutralDesign:
             "(3.19)": _maxabs(P @ E + self.M @ C - L),
         }
 
-    def observer_matrices(self) -> dict[str, np.ndarray]:
-        return dict(N=self.N, J=self.J, Jd=self.Jd, H=self.H, M=self.M, P=self.P, K=self.K, Gamma=self.Gamma,
-                    G=self.G, Q=self.Q, F11=self.F11, F12=self.F12, F21=self.F21, F22=self.F22, G1=self.G1,
-                    G2=self.G2, Z1=self.Z1, Z2=self.Z2)
+    def observer_matrices(self) -> dict:
+        return {**super().observer_matrices(), "Jd": self.Jd}
 
 
 def _maxabs(M) -> float:
@@ -255,22 +195,9 @@ def design(sys: NeutralSystem, *, poles=None, Z1=None, tol=None, gamma: float = 
     inp, d = skeleton_input(sys, part.r_tilde, ops, L=part.Q @ sys.L)
     res = solve_skeleton(inp, ops, poles=poles, Z1=Z1, rtol=tol, labels=("(3.41)", "(3.51)"))
     X = np.vstack([res.X1, res.X2])
-    blocks = split_X(X, sys.n, sys.r)
-    N = res.N
-    J = blocks["T"] + N @ blocks["M"]  # (3.33a), (3.33b): T = J − N M
-    H = blocks["P"] @ sys.B  # (3.18)
-    Q = part.Q
-    rt, p = part.r_tilde, sys.p
-    K = np.hstack([np.eye(rt), np.zeros((rt, p - rt))])  # (3.11)
-    Gamma = np.vstack([-gamma * np.eye(rt), np.zeros((p - rt, rt))])  # Γ = [Γ1; 0]
-    back = Q.T  # z = Qᵀ (Q z)
-    pl = res.placement
-    return NeutralDesign(
-        system=sys, Q=Q, G=part.G, r_tilde=rt, N=back @ N @ Q, J=back @ J, Jd=back @ blocks["Jd"],
-        H=back @ H, M=back @ blocks["M"], P=back @ blocks["P"], T=back @ blocks["T"], K=K @ Q, Gamma=back @ Gamma,
-        F11=res.F11, F12=res.F12, F21=res.F21, F22=res.F22, G1=res.G1, G2=res.G2, Z1=res.Z1, Z2=res.Z2,
-        conditions=tuple(conds), requested_poles=pl.requested, achieved_poles=pl.achieved,
-        fixed_modes=pl.fixed_modes, placement_method=pl.method, Sigma=np.asarray(inp.Sigma), Psi=np.asarray(inp.Psi))
+    common, extra = assemble(part, res, split_X(X, sys.n, sys.r), sys.B, gamma, sys.p)
+    return NeutralDesign(**common, system=sys, Jd=extra["Jd"], conditions=tuple(conds),
+                         Sigma=np.asarray(inp.Sigma), Psi=np.asarray(inp.Psi))
 
 
 def exact_design(sys: NeutralSystem, Z1=None, Z2=None) -> dict:

@@ -1,0 +1,136 @@
+"""Chapter 6, Special Cases 1–3: the simplified conditions of Corollaries 1–3
+((6.58)–(6.76)), exactly as printed, and the corrected statements.
+
+All three are stated for systems of the form (6.1) → (6.2): E = [I_n 0], A = [Ā D],
+C = [C̄ W], so W = C[:, n:] and q = N − n.
+
+* Special Case 1 (L = I_{n+q}), Corollary 1: (6.58) Rank W = q and
+  (6.59) Rank(sI − A_u) = Rank(W) − q for all Re s ≥ 0.
+* Special Case 2 (Rank [C; L] = n + q), the second "Corollary 1": (6.65) Rank W = q and
+  (6.66) Rank(s[L2; C] − [L2; C]A_u) = Rank(W) − q for all Re s ≥ 0.
+* Special Case 3 (Rank W = q, so Rank [E; C] = n + q), Corollary 3: (6.72) and its
+  Condition 2 (unnumbered, after (6.72)), in terms of Q1, Q2, Q_u1, Q_u2 of (6.71).
+
+(6.59) and (6.66) ask a rank to be Rank(W) − q ≤ 0, which a nonzero pencil never is:
+as printed the two corollaries say that no observer ever exists.  Redoing the proofs
+with the corrected (6.24) (no [L2 0] row, see ``descriptor``) gives for Special Cases 1
+and 2 the same pair of conditions,
+
+    Rank W = q   and   Rank [sE − A; C] = n + q  for all Re s ≥ 0,
+
+i.e. W of full column rank and the system (E, A, C) strongly detectable.  Corollary 3's
+printed conditions are what the *corrected* Theorem 2 reduces to (its Condition 2 has
+no [L2 0] row).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import linalg
+from ..conditions import Condition, crhp_rank_equality, rank_equality
+from ..errors import InvalidSystem
+from ..systems import DescriptorSystem
+from ._skeleton import partition_L
+from .descriptor import solve_Au
+from ._skeleton import FloatOps
+
+
+def unknown_input_parts(sys: DescriptorSystem, rtol=None):
+    """n, q, C̄, W of (6.1), or InvalidSystem if E is not [I_n 0]."""
+    n, N = sys.E.shape
+    if not np.allclose(sys.E, np.hstack([np.eye(n), np.zeros((n, N - n))]), atol=0):
+        raise InvalidSystem("the special cases of §6.3 are stated for E = [I_n 0] (systems (6.1)); this E is not")
+    return n, N - n, sys.C[:, :n], sys.C[:, n:]
+
+
+def applies(sys: DescriptorSystem, rtol=None) -> dict[str, bool]:
+    n, q, _, W = unknown_input_parts(sys)
+    N = n + q
+    rank_CL = linalg.rank_decision(np.vstack([sys.C, sys.L]), rtol).rank
+    return {"case1": sys.L.shape == (N, N) and np.allclose(sys.L, np.eye(N)),
+            "case2": rank_CL == N,
+            "case3": linalg.rank_decision(W, rtol).rank == q}
+
+
+def corollary1_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
+    """(6.58) Rank W = q; (6.59) Rank(sI − A_u) = Rank(W) − q ∀ Re s ≥ 0 (as printed)."""
+    n, q, _, W = unknown_input_parts(sys)
+    dW = linalg.rank_decision(W, rtol)
+    Au = solve_Au(sys.E, sys.A, FloatOps(rtol))
+    N = n + q
+    c1 = Condition("(6.58)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
+    c2 = _pencil_equals("(6.59)", "Rank(sI - A_u) = Rank(W) - q for all Re s >= 0", np.eye(N), Au, dW.rank - q)
+    return [c1, c2]
+
+
+def corollary2_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
+    """(6.65) Rank W = q; (6.66) Rank(s[L2; C] − [L2; C]A_u) = Rank(W) − q (as printed)."""
+    n, q, _, W = unknown_input_parts(sys)
+    dW = linalg.rank_decision(W, rtol)
+    Au = solve_Au(sys.E, sys.A, FloatOps(rtol))
+    part = partition_L(sys.L, sys.C, rtol)
+    T = np.vstack([part.L2, sys.C])
+    c1 = Condition("(6.65)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
+    c2 = _pencil_equals("(6.66)", "Rank(s[L2; C] - [L2; C] A_u) = Rank(W) - q for all Re s >= 0", T, T @ Au, dW.rank - q)
+    return [c1, c2]
+
+
+def _pencil_equals(label, description, X, Y, target: int) -> Condition:
+    """rank(sX − Y) = target for all Re s ≥ 0, for a target that need not be a rank of
+    anything (as in (6.59), (6.66)): decided by the normal rank and the finite
+    candidate set of :func:`linalg.crhp_pencil_rank`."""
+    d = linalg.crhp_pencil_rank(X, Y, target)
+    detail = f"normal rank {d.normal_rank}, required {target}"
+    return Condition(label, description, d.holds, d.normal_rank, target, d.margin, detail)
+
+
+def q_matrices(sys: DescriptorSystem, rtol=None) -> dict:
+    """(6.70)–(6.71): a nonsingular Q with Q W = [W1; G W1], W1 ∈ R^{q×q} nonsingular, and
+    Q1, Q2, Q_u1, Q_u2.  Q is the row permutation that puts q independent rows of W first
+    (chosen by QR with column pivoting on Wᵀ), so G = W2 W1⁻¹."""
+    import scipy.linalg
+
+    n, q, _, W = unknown_input_parts(sys)
+    r = sys.C.shape[0]
+    if linalg.rank_decision(W, rtol).rank != q:
+        raise InvalidSystem("Special Case 3 needs W of full column rank q (6.70)")
+    _, _, piv = scipy.linalg.qr(W.T, pivoting=True)
+    order = list(piv[:q]) + [i for i in range(r) if i not in piv[:q]]
+    Q = np.eye(r)[order]
+    Au = solve_Au(sys.E, sys.A, FloatOps(rtol))
+    QC, QCA = Q @ sys.C, Q @ sys.C @ Au
+    Q1 = np.vstack([sys.E, QC[:q]])  # [I_n 0; C̄1 W1]
+    Q2 = QC[q:]
+    Qu1 = np.vstack([np.zeros((n, sys.N)), QCA[:q]])
+    Qu2 = QCA[q:]
+    return dict(Q=Q, Q1=Q1, Q2=Q2, Qu1=Qu1, Qu2=Qu2, Au=Au, W1=(Q @ W)[:q])
+
+
+def corollary3_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
+    """(6.72) and Corollary 3's Condition 2, as printed (with Q2 Q1⁻¹ Q_u1 as in (6.72))."""
+    m = q_matrices(sys, rtol)
+    part = partition_L(sys.L, sys.C, rtol)
+    L2 = part.L2
+    Q1inv_Qu1 = np.linalg.solve(m["Q1"], m["Qu1"])
+    R = m["Qu2"] - m["Q2"] @ Q1inv_Qu1
+    Ared = m["Au"] - Q1inv_Qu1
+    rhs = np.vstack([R, sys.C, L2])
+    c1 = rank_equality("(6.72)", "Corollary 3 Condition 1", np.vstack([R, L2 @ Ared, sys.C, L2]), rhs, rtol=rtol)
+    k = L2.shape[0]
+    X = np.vstack([L2, np.zeros((R.shape[0] + sys.C.shape[0], sys.N))])
+    Y = np.vstack([L2 @ Ared, -R, -sys.C])
+    c2 = crhp_rank_equality("(6.73)", "Corollary 3 Condition 2, for all Re s >= 0", X, Y, rhs, rtol=rtol)
+    return [c1, c2]
+
+
+def corrected_special_case_1_2(sys: DescriptorSystem, rtol=None) -> list[Condition]:
+    """The corrected Corollaries 1 and 2: Rank W = q and Rank [sE − A; C] = n + q ∀ Re s ≥ 0."""
+    n, q, _, W = unknown_input_parts(sys)
+    dW = linalg.rank_decision(W, rtol)
+    c1 = Condition("(6.58)/(6.65)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
+    X = np.vstack([sys.E, np.zeros_like(sys.C)])
+    Y = np.vstack([sys.A, -sys.C])
+    d = linalg.crhp_pencil_rank(X, Y, n + q)
+    c2 = Condition("(6.59)/(6.66) corrected", "Rank [sE - A; C] = n + q for all Re s >= 0", d.holds, d.normal_rank,
+                   n + q, d.margin, "rank drops at " + ", ".join(f"{z:.6g}" for z in d.drops) if d.drops else "")
+    return [c1, c2]
