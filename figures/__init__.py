@@ -11,8 +11,8 @@ import importlib
 REGISTRY = {
     "fig3_1": ("ch3", "figures.fig3_1"),
     "fig3_plant": ("ch3", "figures.fig3_plant"),
-    "fig6_1": ("ch6", "figures.fig3_1"),
-    "fig6_plant": ("ch6", "figures.fig3_plant"),
+    "fig6_1": ("ch6", "figures.fig6_1"),
+    "fig6_plant": ("ch6", "figures.fig6_plant"),
 }
 
 

@@ -32,6 +32,19 @@ class DirectSolution:
     N0: np.ndarray  # N of a particular solution
     N22_directions: list  # basis of the directions in which N22 can move
     scale: float
+    particular: np.ndarray = None  # stacked unknowns of the least-squares solution
+    null: np.ndarray = None  # rows: a basis of the homogeneous solutions
+    layout: dict = None  # unknown name -> (offset, shape)
+
+    def member(self, theta) -> dict[str, np.ndarray]:
+        """The solution particular + θ·null, split into the named unknowns."""
+        v = self.particular + (np.asarray(theta) @ self.null if self.null.size else 0)
+        return {k: v[o:o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
+
+    def generic_rank(self, name: str, seed: int = 0) -> int:
+        """Rank of unknown ``name`` at a random member of the solution set (its generic rank)."""
+        th = np.random.default_rng(seed).standard_normal(self.null.shape[0])
+        return linalg.rank_decision(self.member(th)[name]).rank
 
     def hurwitz_n22_exists(self, r_tilde: int) -> bool | None:
         """True/False when p − r̃ = 1 (decided directly), None otherwise."""
@@ -44,7 +57,7 @@ class DirectSolution:
             return None
         if any(np.max(np.abs(B)) > 1e-9 * self.scale for B in self.N22_directions):
             return True
-        return float(self.N0[r_tilde:, r_tilde:][0, 0]) < -1e-9 * self.scale
+        return bool(float(self.N0[r_tilde:, r_tilde:][0, 0]) < -1e-9 * self.scale)
 
 
 def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], r_tilde: int) -> DirectSolution:
@@ -73,7 +86,7 @@ def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], 
     sol, *_ = np.linalg.lstsq(Amat, b, rcond=None)
     scale = max(1.0, np.linalg.norm(Amat, 2), np.linalg.norm(b))
     res = float(np.max(np.abs(Amat @ sol - b))) if b.size else 0.0
-    solvable = res <= 1e-9 * scale
+    solvable = bool(res <= 1e-9 * scale)
     d = linalg.rank_decision(Amat)
     _, _, Vt = np.linalg.svd(Amat)
     null = Vt[d.rank:]
@@ -83,7 +96,8 @@ def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], 
         return v[offs["N"]:offs["N"] + pN[0] * pN[1]].reshape(pN, order="F")
 
     dirs = [N_of(v)[r_tilde:, r_tilde:] for v in null]
-    return DirectSolution(solvable, res, N_of(sol), dirs, scale)
+    layout = {nm: (offs[nm], unknown_shapes[nm]) for nm in names}
+    return DirectSolution(solvable, res, N_of(sol), dirs, scale, sol, null, layout)
 
 
 def neutral_direct(sys, r_tilde: int) -> DirectSolution:

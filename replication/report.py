@@ -65,14 +65,25 @@ def _anchor(title: str) -> str:
     return keep.replace(" ", "-")
 
 
-def claims_table(verdicts: list[Verdict]) -> list[str]:
+def claims_table(verdicts: list[Verdict], proofs: dict[str, list[str]] | None = None) -> list[str]:
+    """One row per claim; ``proofs`` maps a claim id to the symbolic steps that bear on it."""
     rows = ["| id | where | printed | recomputed | verdict | note |", "|---|---|---|---|---|---|"]
     for v in verdicts:
         mark = v.verdict if v.verdict == REPRODUCED else f"**{v.verdict}**"
         dep = f" Depends on: {', '.join(v.depends_on)}." if v.depends_on else ""
+        steps = (proofs or {}).get(v.id)
+        pf = f" Proof step(s): {', '.join('`' + x + '`' for x in steps)}." if steps else ""
         rows.append(f"| `{v.id}` | {_cell(v.where)} | {_cell(v.printed)} | {_cell(v.recomputed)} | {mark} | "
-                    f"{_cell((v.note or '') + dep)} |")
+                    f"{_cell(((v.note or '') + dep + pf).strip())} |")
     return rows
+
+
+def proofs_by_claim(symbolic_steps) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {}
+    for st in symbolic_steps or ():
+        for c in st.get("related_claims", ()):
+            out.setdefault(c, []).append(f"{st['id']} ({st['status']})")
+    return out
 
 
 def render(chapters, symbolic_steps, bench_link: str = "BENCH.md") -> str:
@@ -110,8 +121,9 @@ def render(chapters, symbolic_steps, bench_link: str = "BENCH.md") -> str:
         L += [f"## {res.title}", ""]
         repro = [v for v in ver if kinds[v.id] in ("matrix", "set", "holds", "number")]
         repl = [v for v in ver if kinds[v.id] in ("behaviour", "theorem")]
-        L += ["### Reproduction: printed values", ""] + claims_table(repro) + [""]
-        L += ["### Replication: behaviours and theorems", ""] + claims_table(repl) + [""]
+        pbc = proofs_by_claim(symbolic_steps)
+        L += ["### Reproduction: printed values", ""] + claims_table(repro, pbc) + [""]
+        L += ["### Replication: behaviours and theorems", ""] + claims_table(repl, pbc) + [""]
         L += ["### Assumptions", ""]
         for a in res.assumptions:
             dep = f" Claims depending on it: {', '.join('`' + c + '`' for c in a.claims)}." if a.claims else ""

@@ -118,3 +118,45 @@ def test_claims_json_for_ch3():
 def test_unknown_chapter_and_kind_exit_2(tmp_path):
     assert run("claims", "--chapter", "ch9").returncode == 2
     assert run("design", "lipschitz-typo", "--system", write(tmp_path, UNSEEN)).returncode == 2
+
+
+DESCRIPTOR_UNSEEN = {  # 3 x 5 E (not [I 0]); L's first row is -2 times C's second row minus nothing else
+    "E": [[-1, -1, 0, 0, 0], [0, 2, 2, 0, 0], [-1, -1, -2, 0, 0]],
+    "A": [[-1, 0, -2, -2, 0], [1, -2, 0, -2, 0], [0, 0, -2, 0, 0]],
+    "B": [[0], [0], [2]],
+    "C": [[0, 2, 0, 0, 0], [1, 2, 1, 1, 0]],
+    "L": [[1, 0, 0, 0, 0], [-2, -4, -2, -2, 0]],  # rows swapped: not in the form (6.9)
+}
+
+
+def test_design_descriptor_unseen_system(tmp_path):
+    p = run("design", "descriptor", "--system", write(tmp_path, {**DESCRIPTOR_UNSEEN, "poles": [-3.0]}))
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    M = {k: np.array(v, dtype=float) for k, v in out["observer"].items()}
+    E, A, B, C, L = (np.array(DESCRIPTOR_UNSEEN[k], dtype=float) for k in "EABCL")
+    res = max(np.abs(M["N"] @ M["P"] @ E + M["J"] @ C - M["P"] @ A).max(), np.abs(M["H"] - M["P"] @ B).max(),
+              np.abs(M["P"] @ E + M["M"] @ C - L).max())
+    assert res < 1e-9
+    assert np.allclose([complex(*z) for z in out["n22_eigenvalues"]], [-3.0], atol=1e-8)
+
+
+def test_design_descriptor_printed_conditions_hold_but_no_observer(tmp_path):
+    """w' = w unmeasured, y = d: (6.23) and (6.24) as printed hold, no Hurwitz N22 exists."""
+    sysj = {"E": [[1, 0]], "A": [[1, 0]], "B": [[0]], "C": [[0, 1]], "L": [[1, 0]]}
+    p = run("design", "descriptor", "--system", write(tmp_path, sysj))
+    assert p.returncode == 1
+    out = json.loads(p.stdout)
+    assert out["exists"] is False and out["failing_condition"] == "(6.24) corrected"
+    printed = {c["label"]: c["holds"] for c in out["conditions"]}
+    assert printed["(6.23)"] and printed["(6.24)"] and not printed["(6.52)"]
+    assert "(6.24)" in p.stderr
+
+
+def test_claims_json_for_ch6():
+    p = run("claims", "--chapter", "ch6", "--format", "json")
+    assert p.returncode == 0, p.stderr
+    ids = {r["id"] for r in json.loads(p.stdout)}
+    for k in ("G", "cond_6_23", "cond_6_24", "F22", "G2", "Z2", "N22", "F21", "G1", "N21", "Z1", "N11", "N12", "J",
+              "H", "eig_N", "thm2_iff", "cor1", "cor2", "cor3"):
+        assert f"ch6.{k}" in ids

@@ -143,3 +143,22 @@ def exact_agreement_finding(conds, where: str) -> str:
     if undecided:
         text += f" Decided in floating point only: {', '.join(undecided)}."
     return text
+
+
+def p_rank_finding(design, label: str, family) -> str:
+    """Theorem 1 lets P ∈ R^{p×n} be 'a full-row rank matrix' ((3.6), (6.6)); say whether the
+    example's P is, and whether any solution of (3.16)–(3.19)/(6.16)–(6.18) has one
+    (``family``: the direct solution set of ``replication.direct``)."""
+    from .. import linalg
+
+    d = linalg.rank_decision(design.P)
+    p = design.P.shape[0]
+    generic = family.generic_rank("P")
+    if d.rank == p:
+        return f"**P has full row rank** ({label}): rank P = {d.rank} = p."
+    return (f"**P is not of full row rank** ({label}): rank P = {d.rank} < p = {p}, although Theorem 1 starts from "
+            f"'Let P be a full-row rank matrix'. Over the whole solution set of Theorem 1's equations (solved directly "
+            f"by vectorization) the generic rank of P is {generic}"
+            + (", so no solution satisfies the assumption: the thesis' own example violates it. " if generic < p else
+               ": other solutions satisfy it. ")
+            + "The proof of Theorem 1 never uses it, and the observer works (see the simulations).")

@@ -17,7 +17,7 @@ from ..simulate.neutral_dde import difference_operator_radius, simulate_neutral
 from ..simulate.sliding import simulate_sliding
 from ..systems import NeutralSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim as shared_cond_claim,
-                      error_simulation, exact_agreement_finding, fmt_matrix, matrix_claim, sliding_claims)
+                      error_simulation, exact_agreement_finding, fmt_matrix, p_rank_finding, matrix_claim, sliding_claims)
 
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
@@ -216,6 +216,7 @@ def run() -> ChapterResult:
         f"**Full simulation agrees with the error equation.** Simulating (3.1) by the method of steps and the observer (3.2) "
         f"with J_d y(t − τ) and the sgn term, the error ẑ − z coincides with the solution of (3.21) from the same e(0) to "
         f"{fmt_num(e_full_vs_err, 2)} (max abs over 10 s), and sliding starts at t = {fmt_num(full['obs'].reaching_times[0])} s.",
+        p_rank_finding(des, "§3.4", direct.neutral_direct(sys_, des.r_tilde)),
         exact_agreement_finding(conds.values(), "§3.4"),
     ]
     figures = [

@@ -14,7 +14,7 @@ from ..observers import descriptor_corollaries as cor
 from ..simulate.sliding import simulate_sliding
 from ..systems import DescriptorSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim, error_simulation,
-                      exact_agreement_finding, fmt_matrix, matrix_claim, sliding_claims)
+                      exact_agreement_finding, fmt_matrix, p_rank_finding, matrix_claim, sliding_claims)
 
 #: §6.4: A, B, C, E, L as printed
 DATA = dict(
@@ -265,7 +265,7 @@ def run() -> ChapterResult:
                 f"{fmt_num(np.abs(full['z']).max(), 3)}; eigenvalues of the ξ1 dynamics: "
                 f"{', '.join(fmt_c(z) for z in sorted(full['eig_plant'], key=lambda z: (z.real, z.imag)))}). "
                 f"The functional z = L x contains unknown-input components (L V2 = {fmt_matrix(sys_.L @ full['V2'])}).",
-                exact_agreement_finding(conds.values(), "§6.4")]
+                p_rank_finding(des, "§6.4", direct.descriptor_direct(sys_, des.r_tilde)), exact_agreement_finding(conds.values(), "§6.4")]
     figures = [
         FigureSpec("fig6_1", "Figure 6.1 regenerated: error trajectories e_y(t), e_1(t) of the §6.4 observer with "
                    "Γ1 = −0.3, against time and in the (e_y, e_1) plane; the dot marks the reaching time.",

@@ -1,0 +1,44 @@
+"""The plots shared by Figures 3.1 and 6.1 (error equation) and by the full-plant figures."""
+from __future__ import annotations
+
+import numpy as np
+
+from figures import style
+
+
+def plot_error_trajectories(result, path: str) -> None:
+    """e_y(t), e_1(t) and the (e_y, e_1) plane, with the reaching time marked."""
+    sim = result.data["error"]
+    t, ey, e1 = sim.t, sim.x[:, 0], sim.x[:, 1]
+    ts = sim.reaching_times[0]
+    fig, ax = style.figure(1, 3, figsize=(9.5, 3.0))
+    ax[0].plot(t, ey)
+    ax[0].set(xlabel="t [s]", ylabel=r"$e_y(t)$", title=r"$e_y$: reaches $e_y=0$ at $t_s$")
+    ax[1].plot(t, e1, color="C1")
+    ax[1].set(xlabel="t [s]", ylabel=r"$e_1(t)$", title=r"$e_1$: converges while sliding")
+    ax[2].plot(ey, e1, color="C2")
+    ax[2].set(xlabel=r"$e_y$", ylabel=r"$e_1$", title=r"phase plane $(e_y, e_1)$")
+    i = int(np.argmin(np.abs(t - ts)))
+    for a, (xv, yv) in zip(ax, [(ts, ey[i]), (ts, e1[i]), (ey[i], e1[i])]):
+        a.plot([xv], [yv], "o", color="k", ms=4)
+    ax[0].annotate(f"$t_s$ = {ts:.4f} s", (ts, 0), textcoords="offset points", xytext=(5, 12))
+    fig.tight_layout()
+    style.save(fig, path)
+
+
+def plot_full_simulation(result, path: str) -> None:
+    """z and ẑ per component, and |ẑ − z| on a log scale."""
+    full = result.data["full"]
+    t, z, zh, e = full["t"], full["z"], full["zhat"], full["e"]
+    fig, ax = style.figure(1, 3, figsize=(9.5, 3.0))
+    for j, a in enumerate(ax[:2]):
+        a.plot(t, z[:, j], label=f"$z_{j + 1}$")
+        a.plot(t, zh[:, j], "--", label=rf"$\hat z_{j + 1}$")
+        a.set(xlabel="t [s]", title=f"functional component {j + 1}")
+        a.legend(loc="best")
+    ax[2].semilogy(t, np.maximum(np.abs(e[:, 0]), 1e-17), label=r"$|e_y|$ (zero after $t_s$)")
+    ax[2].semilogy(t, np.maximum(np.abs(e[:, 1]), 1e-17), label=r"$|e_1|$")
+    ax[2].set(xlabel="t [s]", title=r"error $\hat z - z$", ylim=(1e-17, 10))
+    ax[2].legend(loc="best")
+    fig.tight_layout()
+    style.save(fig, path)
