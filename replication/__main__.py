@@ -31,6 +31,8 @@ KINDS = {
     "descriptor": ("replication.observers.descriptor", ("E", "A", "B", "C", "L"), "DescriptorSystem"),
 }
 OPTIONS = {"poles", "Z1", "tol", "gamma"}
+#: the descriptor KIND also accepts the unknown-input system (6.1) under these letters
+UNKNOWN_INPUT_KEYS = ("Abar", "B", "D", "Cbar", "W", "L")
 
 
 # ------------------------------------------------------------------ JSON I/O
@@ -70,6 +72,7 @@ def load_system(kind: str, path: str):
     if kind not in KINDS:
         raise InvalidSystem(f"unknown KIND {kind!r}; available: {', '.join(sorted(KINDS))}")
     _, keys, builder = KINDS[kind]
+    factory = "from_matrices"
     try:
         with open(path, encoding="utf-8") as fh:
             data = json.load(fh)
@@ -79,6 +82,8 @@ def load_system(kind: str, path: str):
         raise InvalidSystem(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     if not isinstance(data, dict):
         raise InvalidSystem(f"{path}: expected a JSON object with keys {', '.join(keys)}")
+    if kind == "descriptor" and "E" not in data and any(k in data for k in UNKNOWN_INPUT_KEYS):
+        keys, factory = UNKNOWN_INPUT_KEYS, "from_unknown_input"  # the form (6.1)
     missing = [k for k in keys if k not in data]
     if missing:
         raise InvalidSystem(f"{path}: missing {', '.join(missing)} (KIND {kind} needs {', '.join(keys)})")
@@ -91,7 +96,7 @@ def load_system(kind: str, path: str):
         for row in data[k]:
             if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in row):
                 raise InvalidSystem(f"{path}: {k} has a non-numeric entry")
-    system = getattr(systems, builder).from_matrices(**{k: data[k] for k in keys})
+    system = getattr(getattr(systems, builder), factory)(**{k: data[k] for k in keys})
     opts = {}
     if "poles" in data and data["poles"] is not None:
         if not isinstance(data["poles"], list):

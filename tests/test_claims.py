@@ -47,8 +47,10 @@ def test_transposed_and_set_parsing():
 
 
 def test_every_non_reproduced_verdict_has_a_note(ch3):
-    _, ver = ch3
-    for v in ver:
+    from replication.examples import ch6_seventh_order
+
+    res6 = ch6_seventh_order.run()
+    for v in ch3[1] + claims.evaluate("ch6", res6.recomputed):
         assert v.verdict in claims.VERDICTS
         if v.verdict != REPRODUCED:
             assert v.note and v.note.strip(), v.id

@@ -160,3 +160,12 @@ def test_claims_json_for_ch6():
     for k in ("G", "cond_6_23", "cond_6_24", "F22", "G2", "Z2", "N22", "F21", "G1", "N21", "Z1", "N11", "N12", "J",
               "H", "eig_N", "thm2_iff", "cor1", "cor2", "cor3"):
         assert f"ch6.{k}" in ids
+
+
+def test_design_descriptor_from_the_unknown_input_form(tmp_path):
+    """(6.1): w' = -w + d, y = [w; d]; estimate z = [w; d] (L = I): a full-order observer of state and input."""
+    sysj = {"Abar": [[-1]], "B": [[1]], "D": [[1]], "Cbar": [[1], [0]], "W": [[0], [1]], "L": [[1, 0], [0, 1]]}
+    p = run("design", "descriptor", "--system", write(tmp_path, sysj))
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["exists"] and all(v < 1e-12 for v in out["residuals"].values())
