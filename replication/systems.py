@@ -67,7 +67,7 @@ def _full_row_rank(a: np.ndarray, name: str, where: str) -> None:
     if d.rank != a.shape[0]:
         raise InvalidSystem(
             f"{name}: standing assumption {where} Rank({name}) = {a.shape[0]} violated: numerical rank {d.rank} "
-            f"(smallest singular value counted {d.sigma_kept:.3g}, next {d.sigma_dropped:.3g}, tol {d.tol:.2g})")
+            f"({d.describe()}, {a.shape[0]} rows)")
 
 
 @dataclass(frozen=True)

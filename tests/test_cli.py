@@ -163,8 +163,9 @@ def test_claims_json_for_ch6():
 
 
 def test_design_descriptor_from_the_unknown_input_form(tmp_path):
-    """(6.1): w' = -w + d, y = [w; d]; estimate z = [w; d] (L = I): a full-order observer of state and input."""
-    sysj = {"Abar": [[-1]], "B": [[1]], "D": [[1]], "Cbar": [[1], [0]], "W": [[0], [1]], "L": [[1, 0], [0, 1]]}
+    """(6.1) with n = 2, q = 1, r = 2 and L = I: a full-order observer of the state and the unknown input."""
+    sysj = {"Abar": [[-1, 1], [0, -2]], "B": [[1], [0]], "D": [[1], [0]], "Cbar": [[1, 0], [0, 1]], "W": [[0], [1]],
+            "L": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}
     p = run("design", "descriptor", "--system", write(tmp_path, sysj))
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
