@@ -41,6 +41,11 @@ class DirectSolution:
         v = self.particular + (np.asarray(theta) @ self.null if self.null.size else 0)
         return {k: v[o:o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
 
+    def direction(self, i: int) -> dict[str, np.ndarray]:
+        """The i-th homogeneous solution, split into the named unknowns."""
+        v = self.null[i]
+        return {k: v[o:o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
+
     def generic_rank(self, name: str, seed: int = 0) -> int:
         """Rank of unknown ``name`` at a random member of the solution set (its generic rank)."""
         th = np.random.default_rng(seed).standard_normal(self.null.shape[0])

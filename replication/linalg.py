@@ -281,7 +281,11 @@ def pencil_rank_drop_candidates(X, Y, rho: int) -> np.ndarray:
     s is one of its generalized eigenvalues.  The projection is checked to be a regular
     pencil (nonsingular at a generic point), so it has at most ρ finite eigenvalues: the
     candidate set is finite and provably complete.  Candidates that are not rank-drop
-    points of the original pencil are discarded by the caller's rank test.
+    points of the original pencil are discarded by the caller's rank test.  Eigenvalues
+    with |λ| > scale/sqrt(eps) are the pencil's infinite eigenvalues (X rank deficient)
+    moved by rounding and are not candidates; a genuine finite zero that large cannot be
+    told apart from infinity in floating point (the exact test of
+    :func:`exact_pencil_rank_drops` has no such limit).
     """
     X = np.asarray(X, dtype=float)
     Y = np.asarray(Y, dtype=float)
@@ -295,7 +299,10 @@ def pencil_rank_drop_candidates(X, Y, rho: int) -> np.ndarray:
         if rank_decision(s0 * b - a).rank == rho:
             w = scipy.linalg.eigvals(a, b, homogeneous_eigvals=True)
             alpha, beta = w[0], w[1]
-            finite = np.abs(beta) > 1e-12 * np.maximum(np.abs(alpha), 1.0)
+            # |λ| beyond 1/sqrt(eps) times the pencil's scale is an infinite eigenvalue
+            # perturbed by rounding (where X is rank deficient), not a finite zero
+            scale = max(1.0, np.linalg.norm(Y, 2) / max(np.linalg.norm(X, 2), 1e-300))
+            finite = np.abs(alpha) < np.abs(beta) * scale / np.sqrt(EPS)
             return np.sort_complex(alpha[finite] / beta[finite])
     raise RuntimeError("no regular projection of the pencil found (normal rank misjudged)")
 

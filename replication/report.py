@@ -126,7 +126,8 @@ def render(chapters, symbolic_steps, bench_link: str = "BENCH.md") -> str:
         L += ["### Replication: behaviours and theorems", ""] + claims_table(repl, pbc) + [""]
         L += ["### Assumptions", ""]
         for a in res.assumptions:
-            dep = f" Claims depending on it: {', '.join('`' + c + '`' for c in a.claims)}." if a.claims else ""
+            using = [v.id for v in ver if a.id in v.depends_on]
+            dep = f" Claims depending on it: {', '.join('`' + c + '`' for c in using)}." if using else ""
             L.append(f"- `{a.id}`: {a.text} *Why:* {a.why}{dep}")
         L += ["", "### Figures", ""]
         for f in res.figures:

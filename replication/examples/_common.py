@@ -10,10 +10,12 @@ from ..claims import Recomputed
 
 @dataclass(frozen=True)
 class Assumption:
+    """A choice the thesis leaves open.  Which claims depend on it is not written here:
+    the report collects it from the claims' computed ``depends_on``."""
+
     id: str
     text: str
     why: str
-    claims: tuple[str, ...] = ()  # claim ids whose recomputed value depends on it
 
 
 @dataclass(frozen=True)
@@ -162,3 +164,57 @@ def p_rank_finding(design, label: str, family) -> str:
             + (", so no solution satisfies the assumption: the thesis' own example violates it. " if generic < p else
                ": other solutions satisfy it. ")
             + "The proof of Theorem 1 never uses it, and the observer works (see the simulations).")
+
+
+def free_choice_dependencies(family, r_tilde: int, B, z1: str, z2: str, tol: float = 1e-9) -> dict[str, tuple]:
+    """Which printed quantities are fixed by Theorem 1's equations, and which move with the
+    free choices (rows 1..r̃ of the solution ↔ Z1, the others ↔ Z2)?
+
+    Computed over the whole solution set of (3.16)–(3.19)/(6.16)–(6.18) (``family`` from
+    :mod:`replication.direct`), not from the particular Z1 = Z2 = 0: a quantity whose
+    block does not move along any homogeneous solution is unique.  J = T + N M is
+    bilinear in the solution, so first- and second-order variations are both checked.
+    """
+    rt = r_tilde
+    dirs = [family.direction(i) for i in range(family.null.shape[0])]
+    base = family.member(np.zeros(family.null.shape[0]))
+
+    def rows_moving(get):
+        mv = set()
+        for d in dirs:
+            Dq = get(d)
+            for i in range(Dq.shape[0]):
+                if np.max(np.abs(Dq[i]), initial=0) > tol * family.scale:
+                    mv.add(i)
+        return mv
+
+    def deps(rows, offset=0):
+        out = []
+        if any(r + offset < rt for r in rows):
+            out.append(z1)
+        if any(r + offset >= rt for r in rows):
+            out.append(z2)
+        return tuple(out)
+
+    N = lambda d, a, b, c, e: d["N"][a:b, c:e]
+    p = base["N"].shape[0]
+    out = {
+        "N11": deps(rows_moving(lambda d: N(d, 0, rt, 0, rt))),
+        "N12": deps(rows_moving(lambda d: N(d, 0, rt, rt, p))),
+        "N21": deps(rows_moving(lambda d: N(d, rt, p, 0, rt)), rt),
+        "N22": deps(rows_moving(lambda d: N(d, rt, p, rt, p)), rt),
+        "N": deps(rows_moving(lambda d: d["N"])),
+    }
+    for k in ("M", "T", "P", "Jd"):
+        if k in base:
+            out[k] = deps(rows_moving(lambda d, k=k: d[k]))
+    out["H"] = deps(rows_moving(lambda d: d["P"] @ B))
+    # J = T + N M: first order ΔT + ΔN M0 + N0 ΔM, second order ΔN_i ΔM_j
+    first = rows_moving(lambda d: d["T"] + d["N"] @ base["M"] + base["N"] @ d["M"])
+    second = set()
+    for di in dirs:
+        for dj in dirs:
+            Dq = di["N"] @ dj["M"]
+            second |= {i for i in range(Dq.shape[0]) if np.max(np.abs(Dq[i]), initial=0) > tol * family.scale}
+    out["J"] = deps(first | second)
+    return out

@@ -17,7 +17,8 @@ from ..simulate.neutral_dde import difference_operator_radius, simulate_neutral
 from ..simulate.sliding import simulate_sliding
 from ..systems import NeutralSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim as shared_cond_claim,
-                      error_simulation, exact_agreement_finding, fmt_matrix, p_rank_finding, matrix_claim, sliding_claims)
+                      error_simulation, exact_agreement_finding, fmt_matrix, free_choice_dependencies, p_rank_finding, matrix_claim,
+                      sliding_claims)
 
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
@@ -43,17 +44,16 @@ ASSUMPTIONS = [
                "(3.26) fixes only the first n rows of A_u (they equal A); the others never enter, because C, Ē and L "
                "vanish on the second block of x = [x̃; x̃'] (checked in tests: random lower rows give the same design)."),
     Assumption("ch3.pinv", "L⁺ and Σ⁺ are Moore–Penrose inverses.",
-               "The thesis says only 'generalized matrix inverse'. With Z1 = Z2 = 0 the particular solution, hence "
-               "F11…F22, G1, G2 and the gains, depend on that choice; N22's attainable spectrum does not.",
-               ("ch3.F22", "ch3.G2", "ch3.F21", "ch3.G1", "ch3.N21", "ch3.N11", "ch3.N12", "ch3.M", "ch3.T",
-                "ch3.Jd", "ch3.P", "ch3.J", "ch3.H", "ch3.N")),
-    Assumption("ch3.Z1", "Z1 = 0 (the thesis' own choice, §3.4).", "Printed; N11, N12 and [M1 T1 P1 Jd1] depend on it.",
-               ("ch3.N11", "ch3.N12", "ch3.M", "ch3.T", "ch3.P", "ch3.Jd", "ch3.J", "ch3.H", "ch3.N", "ch3.eig_N")),
-    Assumption("ch3.Z2", "Z2 = 0 and N22 keeps its only possible pole −4.",
-               "G2 = 0, so F22 − Z2 G2 = F22 for every Z2: the pole is fixed and Z2 is immaterial; we take the thesis' Z2 = 0."),
+               "The thesis says only 'generalized matrix inverse'. F11…F22, G1, G2 are quantities of the "
+               "parametrization X = ΨΣ⁺ + Z(I − ΣΣ⁺) and depend on the inverse chosen; the observer matrices "
+               "range over the same solution set whatever the inverse."),
+    Assumption("ch3.Z1", "Z1 = 0 (the thesis' own choice, §3.4).",
+               "Z1 is free ((3.55)); which printed quantities it moves is computed over the whole solution set of "
+               "(3.16)–(3.19) (replication.direct), not assumed."),
+    Assumption("ch3.Z2", "Z2 = 0 (printed in §3.4).",
+               "G2 = 0, so N22 = F22 = −4 for every Z2; Z2 can still move other blocks (computed as for Z1)."),
     Assumption("ch3.e0", "Fig. 3.1 starts from e(0) = (e_y(0), e_1(0)) = (1, 1) and runs 10 s with step 1 ms.",
-               "The thesis gives neither the initial error nor the horizon of Fig. 3.1.",
-               ("ch3.fig31_finite_time", "ch3.thm1_reaching_bound", "ch3.fig31_convergence")),
+               "The thesis gives neither the initial error nor the horizon of Fig. 3.1."),
     Assumption("ch3.plant", "Full-plant simulation: τ = 1 s, u(t) = sin t, x̃(t) = φ = (1, 0.5) on [−1, 0], "
                "ξ(0) chosen so that e(0) = (1, 1).",
                "The thesis gives no delay, input or initial function; τ = 1 s is of the order of the plant's time "
@@ -151,28 +151,44 @@ def run() -> ChapterResult:
         return shared_cond_claim(conds[label])
 
     rc["ch3.cond_3_24"] = cond_claim("(3.24)")
+    rc["ch3.observer_exists"] = Recomputed(
+        max(des.residuals().values()) < 1e-9 and bool(np.all(des.n22_eigenvalues.real < 0)),
+        display=f"designed: max residual of (3.16)-(3.19) {max(des.residuals().values()):.1e}, eig N22 = "
+                f"{{{', '.join(fmt_num(x.real) for x in des.n22_eigenvalues)}}}")
     rc["ch3.G"] = matrix_claim(des.G, ex["G"])
-    for k in ("F22", "G2", "Z2", "F21", "G1", "Z1"):
+    for k in ("F22", "G2", "F21", "G1"):
         rc[f"ch3.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=("ch3.pinv",))
+    rc["ch3.Z1"] = matrix_claim(des.Z1, ex["Z1"])
+    rc["ch3.Z2"] = matrix_claim(des.Z2, ex["Z2"])
     rc["ch3.cond_3_25"] = cond_claim("(3.25)")
+    family = direct.neutral_direct(sys_, des.r_tilde)
+    dep = free_choice_dependencies(family, des.r_tilde, sys_.B, "ch3.Z1", "ch3.Z2")
+    unique = "Unique: every solution of (3.16)-(3.19) has this value (computed over the whole solution set)."
     Nb, NX = des.N_blocks, ex["N"]
-    rc["ch3.N22"] = matrix_claim(Nb[1:, 1:], NX[1:, 1:])
-    rc["ch3.N21"] = matrix_claim(Nb[1:, :1], NX[1:, :1], depends_on=("ch3.pinv",))
-    rc["ch3.N11"] = matrix_claim(Nb[:1, :1], NX[:1, :1], depends_on=("ch3.pinv", "ch3.Z1"))
-    rc["ch3.N12"] = matrix_claim(Nb[:1, 1:], NX[:1, 1:], depends_on=("ch3.pinv", "ch3.Z1"))
+    blocks = {"N11": (Nb[:1, :1], NX[:1, :1]), "N12": (Nb[:1, 1:], NX[:1, 1:]), "N21": (Nb[1:, :1], NX[1:, :1]),
+              "N22": (Nb[1:, 1:], NX[1:, 1:]), "N": (Nb, NX)}
+    for k, (fv, xv) in blocks.items():
+        rc[f"ch3.{k}"] = matrix_claim(fv, xv, depends_on=dep[k], note=None if dep[k] else unique)
     own = des.residuals()
     for k in ("M", "T", "Jd", "J", "H"):
-        rc[f"ch3.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=("ch3.pinv", "ch3.Z1"))
+        rc[f"ch3.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=dep[k], note=None if dep[k] else unique)
     with_printed_P = dataclasses.replace(des, P=PRINTED_P).residuals()
+    col2 = PRINTED_P[:, 1]
     rc["ch3.P"] = matrix_claim(des.P, ex["P"], residual_printed=with_printed_P, residual_recomputed=own,
-                               depends_on=("ch3.pinv", "ch3.Z1"),
-                               note=("With the printed M = [1 1]^T, (3.19) P E + M C = L fixes P uniquely "
-                                     "(E = [I 0]), P = L~ - M C~ = [0 0; 0 1]; the printed P would also give "
+                               depends_on=dep["P"],
+                               note=("(3.19) P E + M C = L reads P + M C~ = L~ (E = [I 0]); C~ = [1 0], so the second "
+                                     f"column of P must equal that of L~, [0; 1], for every M; the printed P has "
+                                     f"[{fmt_num(col2[0])}; {fmt_num(col2[1])}]. (3.17) then fixes M = [1 1]^T, so "
+                                     "P = L~ - M C~ = [0 0; 0 1] is the only solution; the printed P would also give "
                                      f"H = P B = [{fmt_num((PRINTED_P @ sys_.B)[0, 0])}; {fmt_num((PRINTED_P @ sys_.B)[1, 0])}], "
-                                     "not the printed H = [0; 1], which the correct P does give."))
-    rc["ch3.N"] = matrix_claim(Nb, NX, depends_on=("ch3.pinv", "ch3.Z1"))
+                                     "not the printed H = [0; 1], which the correct P does give."
+                                     + ("" if dep["P"] else f" {unique}")))
     eigN = np.linalg.eigvals(Nb)
-    rc["ch3.eig_N"] = Recomputed(list(eigN), depends_on=("ch3.Z1",))
+    n12_fixed_zero = not dep["N12"] and np.allclose(Nb[:1, 1:], 0)
+    rc["ch3.eig_N"] = Recomputed(list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"])) if n12_fixed_zero
+                                 else dep["N"])
+    rc["ch3.dim_e"] = matrix_claim([[des.r_tilde, sys_.p - des.r_tilde]],
+                                   display=f"dim e_y = r~ = {des.r_tilde}, dim e_1 = p - r~ = {sys_.p - des.r_tilde}")
     n22_hurwitz = bool(np.all(np.real(des.n22_eigenvalues) < 0))
     n_hurwitz = bool(np.all(np.real(eigN) < 0))
     rc["ch3.N_not_hurwitz"] = Recomputed(n22_hurwitz and not n_hurwitz,

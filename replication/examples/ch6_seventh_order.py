@@ -14,7 +14,8 @@ from ..observers import descriptor_corollaries as cor
 from ..simulate.sliding import simulate_sliding
 from ..systems import DescriptorSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim, error_simulation,
-                      exact_agreement_finding, fmt_matrix, p_rank_finding, matrix_claim, sliding_claims)
+                      exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, p_rank_finding,
+                      sliding_claims)
 
 #: §6.4: A, B, C, E, L as printed
 DATA = dict(
@@ -45,15 +46,16 @@ ASSUMPTIONS = [
     Assumption("ch6.Au", "A_u = E⁺A, the minimum-norm solution of A = E A_u (6.25).",
                "Every solution is E⁺A + (I − E⁺E)Y. The solution set of (6.16)–(6.18) does not depend on Y; the report "
                "recomputes the example with three random Y (see Beyond the thesis) to show whether the printed "
-               "particular values do.", ("ch6.F22", "ch6.G2", "ch6.F21", "ch6.G1", "ch6.N21", "ch6.J", "ch6.H")),
+               "intermediate quantities do."),
     Assumption("ch6.pinv", "L⁺ and Σ⁺ are Moore–Penrose inverses.",
-               "The thesis says only 'generalized matrix inverse'; with Z1 = Z2 = 0 the particular solution depends on it.",
-               ("ch6.F22", "ch6.G2", "ch6.F21", "ch6.G1", "ch6.N21", "ch6.N11", "ch6.N12", "ch6.J", "ch6.H", "ch6.N")),
-    Assumption("ch6.Z", "Z1 = 0 (the thesis' choice) and Z2 = 0 (immaterial: G2 = 0, so N22 = F22 = −1 is fixed).",
-               "Printed in §6.4.", ("ch6.N11", "ch6.N12", "ch6.J", "ch6.N", "ch6.eig_N")),
+               "The thesis says only 'generalized matrix inverse'; F11…F22, G1, G2 belong to the parametrization "
+               "X = ΨΣ⁺ + Z(I − ΣΣ⁺) and depend on it."),
+    Assumption("ch6.Z1", "Z1 = 0 (the thesis' choice, §6.4).",
+               "Which printed quantities Z1 moves is computed over the whole solution set of (6.16)–(6.18)."),
+    Assumption("ch6.Z2", "Z2 = 0 (printed in §6.4).", "G2 = 0, so N22 = F22 = −1 for every Z2; other blocks may move "
+               "(computed)."),
     Assumption("ch6.e0", "Fig. 6.1 starts from e(0) = (1, 1) and runs 10 s with step 1 ms.",
-               "The thesis gives neither the initial error nor the horizon.",
-               ("ch6.fig61_finite_time", "ch6.thm1_reaching_bound", "ch6.fig61_convergence")),
+               "The thesis gives neither the initial error nor the horizon."),
     Assumption("ch6.plant", "Full simulation: x = V1 ξ1 + V2 ξ2 with V1, V2 orthonormal bases of the row space and the "
                "null space of E (SVD); ξ2(t) = (sin 2t, step at 2 s, 0.5 cos 0.7t) is the unknown input; u(t) = sin(t/2); "
                "ξ1(0) = (1, −1, 0.5, 0); observer started so that e(0) = (1, 1).",
@@ -61,6 +63,12 @@ ASSUMPTIONS = [
                "directions (the null space of E) are where the unknown input enters. The thesis does not simulate "
                "the plant, so every signal here is a declared choice."),
 ]
+
+#: A counterexample to the printed Theorem 2 that satisfies the standing assumptions of §6.2
+#: (E = [I_n 0], Rank W = q, Rank C = r, minimum phase): found in the transcription audit of
+#: this suite; every property is recomputed in ``standing_counterexample``.
+STANDING_CEX = dict(Abar=[[0, 0, -3], [-3, -2, 1], [2, 3, -2]], D=[[0], [-3], [3]], Cbar=[[2, 3, 2], [3, -2, -2]],
+                    W=[[2], [0]], L=[[3, -1, -1, 3]], B=[[1], [0], [0]])
 
 
 def system() -> DescriptorSystem:
@@ -182,22 +190,33 @@ def run() -> ChapterResult:
     ex = descriptor.exact_design(sys_)
     conds = {c.label: c for c in descriptor.conditions(sys_, exact=True)}
     rc: dict[str, Recomputed] = {}
+    rc["ch6.order"] = Recomputed(np.array([[float(sys_.N)]]),
+                                 display=f"{sys_.N}: descriptor variable of dimension n + q = {sys_.N}, with only "
+                                         f"rank E = {np.linalg.matrix_rank(sys_.E)} differential equations and "
+                                         f"{sys_.N - np.linalg.matrix_rank(sys_.E)} free directions")
     rc["ch6.G"] = matrix_claim(des.G, ex["G"])
+    rc["ch6.K"] = matrix_claim(des.K)
     rc["ch6.cond_6_23"] = cond_claim(conds["(6.23)"])
     rc["ch6.cond_6_24"] = cond_claim(conds["(6.24)"])
-    for k in ("F22", "G2", "Z2", "F21", "G1", "Z1"):
+    for k in ("F22", "G2", "F21", "G1"):
         rc[f"ch6.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=("ch6.Au", "ch6.pinv"))
+    rc["ch6.Z1"] = matrix_claim(des.Z1, ex["Z1"])
+    rc["ch6.Z2"] = matrix_claim(des.Z2, ex["Z2"])
     rc["ch6.cond_6_52"] = cond_claim(conds["(6.52)"])
+    dep = free_choice_dependencies(direct.descriptor_direct(sys_, des.r_tilde), des.r_tilde, sys_.B, "ch6.Z1", "ch6.Z2")
+    unique = "Unique: every solution of (6.16)-(6.18) has this value (computed over the whole solution set)."
     Nb, NX = des.N_blocks, ex["N"]
-    rc["ch6.N22"] = matrix_claim(Nb[1:, 1:], NX[1:, 1:])
-    rc["ch6.N21"] = matrix_claim(Nb[1:, :1], NX[1:, :1], depends_on=("ch6.Au", "ch6.pinv"))
-    rc["ch6.N11"] = matrix_claim(Nb[:1, :1], NX[:1, :1], depends_on=("ch6.pinv", "ch6.Z"))
-    rc["ch6.N12"] = matrix_claim(Nb[:1, 1:], NX[:1, 1:], depends_on=("ch6.pinv", "ch6.Z"))
-    rc["ch6.J"] = matrix_claim(des.J, ex["J"], depends_on=("ch6.Au", "ch6.pinv", "ch6.Z"))
-    rc["ch6.H"] = matrix_claim(des.H, ex["H"], depends_on=("ch6.Au", "ch6.pinv"))
-    rc["ch6.N"] = matrix_claim(Nb, NX, depends_on=("ch6.pinv", "ch6.Z"))
+    blocks = {"N11": (Nb[:1, :1], NX[:1, :1]), "N12": (Nb[:1, 1:], NX[:1, 1:]), "N21": (Nb[1:, :1], NX[1:, :1]),
+              "N22": (Nb[1:, 1:], NX[1:, 1:]), "N": (Nb, NX)}
+    for k, (fv, xv) in blocks.items():
+        rc[f"ch6.{k}"] = matrix_claim(fv, xv, depends_on=dep[k], note=None if dep[k] else unique)
+    for k in ("J", "H"):
+        rc[f"ch6.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=dep[k], note=None if dep[k] else unique)
+    rc["ch6.dim_e"] = matrix_claim([[des.r_tilde, sys_.p - des.r_tilde]])
     eigN = np.linalg.eigvals(Nb)
-    rc["ch6.eig_N"] = Recomputed(list(eigN), depends_on=("ch6.Z",))
+    n12_fixed_zero = not dep["N12"] and np.allclose(Nb[:1, 1:], 0)
+    rc["ch6.eig_N"] = Recomputed(list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"])) if n12_fixed_zero
+                                 else dep["N"])
     rc["ch6.N_not_hurwitz"] = Recomputed(bool(np.all(des.n22_eigenvalues.real < 0) and not np.all(eigN.real < 0)),
                                          display=f"eig N22 = {{{', '.join(fmt_num(x.real) for x in des.n22_eigenvalues)}}}, "
                                                  f"max Re eig(N) = {fmt_num(max(eigN.real))}")
@@ -221,9 +240,13 @@ def run() -> ChapterResult:
               f"{len(b['equiv_1_derived'])} disagreement(s) between (6.23), Rank [Psi2; Sigma] = Rank Sigma and a "
               f"direct vectorized solution of (6.16)-(6.18) on {camp['tally']['systems']} random systems ({tl})."))
     cex2 = _smallest(b["equiv_2"])
+    std = standing_counterexample()
+    std_text = (f"{std['text']} (it satisfies the standing assumptions of §6.2: E = [I 0], Rank W = q, "
+                f"Rank [sE - A; C] = n + q for Re s >= 0: {'yes' if std['standing'] else 'NO'}; the direct solution of "
+                f"(6.16)-(6.18) is unique with N = {std['N_direct']}). Smallest random one: ")
     rc["ch6.equiv_6_24_6_52"] = Recomputed(
         not b["equiv_2"], display=f"{len(b['equiv_2'])} of the random systems with (6.23) have (6.24) != (6.52)",
-        counterexample=_describe_cex(cex2[0]) if cex2 else None,
+        counterexample=(std_text + _describe_cex(cex2[0])) if cex2 else None,
         note=("(6.24) as printed contains the row [L2 0] in its left-hand side; subtracting s times it from the first "
               "row removes s, so its rank does not depend on s and the condition is equivalent to (6.23): it does not "
               "test detectability. Without that row (the corrected (6.24), as in (3.25)) it agrees with (6.52) on all "
@@ -232,10 +255,14 @@ def run() -> ChapterResult:
     rc["ch6.thm2_iff"] = Recomputed(
         not b["iff"], display=f"{len(b['iff'])} random systems (p - r~ = 1) where (6.23) and (6.24) hold but no Hurwitz N22 exists"
         if b["iff"] else "printed conditions agree with a direct solution on all random systems",
-        counterexample=_describe_cex(cex3[0]) if cex3 else None,
-        note="Existence checked independently by a direct vectorized solution of (6.16)-(6.18) (replication.direct), "
-             "whose attainable N22 (p - r~ = 1) is either a constant or any real number. With the corrected (6.24), "
-             "Theorem 2 holds on all random systems (see ch6.equiv_6_24_6_52).")
+        counterexample=(std_text + _describe_cex(cex3[0])) if cex3 else None,
+        note="Theorem 2 of Ch. 6 is printed without the clause 'while ensuring (6.15)' of its Ch. 3 twin; read "
+             "literally (solvability only) it is true, because (6.24) as printed is equivalent to (6.23), which is the "
+             "solvability condition. It is tested as the proof and step 2 of the Design Algorithm use it: Condition 2 "
+             "'provides the necessary and sufficient condition for matrix N22 to be Hurwitz'. Existence checked "
+             "independently by a direct vectorized solution of (6.16)-(6.18) (replication.direct), whose attainable "
+             "N22 (p - r~ = 1) is either a constant or any real number. With the corrected (6.24), Theorem 2 holds on "
+             "all random systems (see ch6.equiv_6_24_6_52).")
     for case, cid, names in ((1, "ch6.cor1", "(6.58), (6.59)"), (2, "ch6.cor2", "(6.65), (6.66)"), (3, "ch6.cor3", "(6.72), (6.73)")):
         cc = corollary_campaign(case)
         cex = cc["bad_printed"][0] if cc["bad_printed"] else None
@@ -265,7 +292,8 @@ def run() -> ChapterResult:
                 f"{fmt_num(np.abs(full['z']).max(), 3)}; eigenvalues of the ξ1 dynamics: "
                 f"{', '.join(fmt_c(z) for z in sorted(full['eig_plant'], key=lambda z: (z.real, z.imag)))}). "
                 f"The functional z = L x contains unknown-input components (L V2 = {fmt_matrix(sys_.L @ full['V2'])}).",
-                p_rank_finding(des, "§6.4", direct.descriptor_direct(sys_, des.r_tilde)), exact_agreement_finding(conds.values(), "§6.4")]
+                p_rank_finding(des, "§6.4", direct.descriptor_direct(sys_, des.r_tilde)),
+                _e_form_finding(sys_), exact_agreement_finding(conds.values(), "§6.4")]
     figures = [
         FigureSpec("fig6_1", "Figure 6.1 regenerated: error trajectories e_y(t), e_1(t) of the §6.4 observer with "
                    "Γ1 = −0.3, against time and in the (e_y, e_1) plane; the dot marks the reaching time.",
@@ -285,10 +313,41 @@ def fmt_c(z: complex) -> str:
 
 
 def _describe_cex(s: DescriptorSystem) -> str:
-    c = {x.label: x for x in descriptor.conditions(s)}
-    return (f"{fmt_system(s)}: (6.23) {'holds' if c['(6.23)'].holds else 'fails'}, (6.24) as printed "
-            f"{'holds' if c['(6.24)'].holds else 'fails'}, (6.52) {'holds' if c['(6.52)'].holds else 'fails'} "
-            f"({c['(6.52)'].detail})")
+    """A counterexample with its matrices and, where the exact design applies, the exact
+    F22 and G2 (G2 = 0 means N22 = F22 for every Z2)."""
+    c = {x.label: x for x in descriptor.conditions(s, exact=True)}
+    text = (f"{fmt_system(s)}: (6.23) {'holds' if c['(6.23)'].holds else 'fails'}, (6.24) as printed "
+            f"{'holds' if c['(6.24)'].holds else 'fails'}"
+            + (" (exactly)" if c["(6.24)"].exact_holds else "")
+            + f", (6.52) {'holds' if c['(6.52)'].holds else 'fails'}")
+    try:
+        ex = descriptor.exact_design(s)
+    except (InvalidSystem, ValueError):
+        return text + f" ({c['(6.52)'].detail})"
+    g2_zero = all(x == 0 for x in ex["G2"])
+    f22 = _exact(ex["F22"])
+    return text + (f": exactly F22 = {f22} and G2 = 0, so N22 = F22 for every Z2" if g2_zero
+                   else f": exactly F22 = {f22}, G2 = {_exact(ex['G2'].T)}^T ({c['(6.52)'].detail})")
+
+
+def standing_counterexample() -> dict:
+    """Recompute every property of :data:`STANDING_CEX` (nothing about it is asserted)."""
+    from .. import linalg
+
+    s = DescriptorSystem.from_unknown_input(**STANDING_CEX)
+    n, q = s.n, s.N - s.n
+    W = s.C[:, n:]
+    mp = linalg.crhp_pencil_rank(np.vstack([s.E, np.zeros_like(s.C)]), np.vstack([s.A, -s.C]), n + q)
+    standing = linalg.rank_decision(W).rank == q and linalg.rank_decision(s.C).rank == s.r and mp.holds
+    from ..observers._skeleton import partition_L
+
+    rt = partition_L(s.L, s.C).r_tilde
+    dd = direct.descriptor_direct(s, rt)
+    ex = descriptor.exact_design(s)
+    N_exact = _exact(ex["N"])
+    unique = not dd.null.size or all(np.max(np.abs(dd.direction(i)["N"])) < 1e-12 for i in range(dd.null.shape[0]))
+    return dict(system=s, standing=standing, text=_describe_cex(s),
+                N_direct=(N_exact if unique else "not unique"))
 
 
 def _au_finding(sys_, des) -> str:
@@ -306,6 +365,15 @@ def _au_finding(sys_, des) -> str:
     return (f"**Choice of A_u.** Recomputing §6.4 with A_u = E⁺A + (I − E⁺E)Y for {len(AU_SEEDS)} random Y: "
             + (f"unchanged (to 1e-9): {', '.join(same)}. " if same else "")
             + (f"Changed: {', '.join(moved)}." if moved else "No printed quantity depends on the choice."))
+
+
+def _e_form_finding(sys_) -> str:
+    n, N = sys_.E.shape
+    is_I0 = np.allclose(sys_.E, np.hstack([np.eye(n), np.zeros((n, N - n))]))
+    return ("**The example is not of the form (6.1).** §6.2 builds E = [I_n 0], A = [Ā D], C = [C̄ W] from (6.1), but "
+            f"the §6.4 data give a general {n}×{N} E{'' if not is_I0 else ' (which here is [I 0])'}, so the Special "
+            "Cases (stated in terms of W) do not apply to it; the design itself needs only A = E A_u (6.25), which "
+            f"holds because E has full row rank {np.linalg.matrix_rank(sys_.E)}.")
 
 
 def _unprinted_finding(des, ex) -> str:
