@@ -8,6 +8,7 @@ that was written), so that the examples can be decided in exact arithmetic too.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,8 +71,30 @@ def _full_row_rank(a: np.ndarray, name: str, where: str) -> None:
             f"({d.describe()}, {a.shape[0]} rows)")
 
 
+class _SystemMixin:
+    """What every system class shares: output and functional sizes, and a copy with
+    another functional (used when L is brought to the form (3.9)/(6.9))."""
+
+    @property
+    def n(self) -> int:
+        return self.E.shape[0]
+
+    @property
+    def r(self) -> int:
+        return self.C.shape[0]
+
+    @property
+    def p(self) -> int:
+        return self.L.shape[0]
+
+    def with_L(self, L):
+        L_, Lx = _mat(L, "L", None, self.C.shape[1])
+        _full_row_rank(L_, "L", "of the chapter's problem statement")
+        return dataclasses.replace(self, L=L_, exact=self.exact.copy_with("L", L_, Lx))
+
+
 @dataclass(frozen=True)
-class NeutralSystem:
+class NeutralSystem(_SystemMixin):
     """Neutral-type delay system (3.1):
 
         Ẽ x̃'(t) = Ã x̃(t) + Ã_d x̃(t − τ) + F̃ x̃'(t − τ) + B u(t),  y = C̃ x̃,  z = L̃ x̃.
@@ -107,29 +130,12 @@ class NeutralSystem:
         return cls(E_, A_, Ad_, F_, B_, C_, L_, _LazyExact(floats, dict(E=Ex, A=Ax, Ad=Adx, F=Fx, B=Bx, C=Cx, L=Lx)))
 
     @property
-    def n(self) -> int:
-        return self.A.shape[0]
-
-    @property
-    def r(self) -> int:
-        return self.C.shape[0]
-
-    @property
-    def p(self) -> int:
-        return self.L.shape[0]
-
-    @property
     def m(self) -> int:
         return self.B.shape[1]
 
-    def with_L(self, L) -> "NeutralSystem":
-        """The same plant with another functional (used when L is brought to the form (3.9))."""
-        L_, Lx = _mat(L, "L", None, self.n)
-        return NeutralSystem(self.E, self.A, self.Ad, self.F, self.B, self.C, L_, self.exact.copy_with("L", L_, Lx))
-
 
 @dataclass(frozen=True)
-class DescriptorSystem:
+class DescriptorSystem(_SystemMixin):
     """Descriptor system (6.2):  E x' = A x + B u,  y = C x,  z = L x,
     with E ∈ R^{n×(n+q)} of full row rank (so that A = E A_u, (6.25), is solvable).
     Built directly, or from the unknown-input system (6.1) by :meth:`from_unknown_input`.
@@ -180,22 +186,6 @@ class DescriptorSystem:
         return cls(sysd.E, sysd.A, sysd.B, sysd.C, sysd.L, _LazyExact(sysd.exact._floats, given))
 
     @property
-    def n(self) -> int:
-        return self.E.shape[0]
-
-    @property
     def N(self) -> int:
         """Dimension n + q of the descriptor variable."""
         return self.E.shape[1]
-
-    @property
-    def r(self) -> int:
-        return self.C.shape[0]
-
-    @property
-    def p(self) -> int:
-        return self.L.shape[0]
-
-    def with_L(self, L) -> "DescriptorSystem":
-        L_, Lx = _mat(L, "L", None, self.N)
-        return DescriptorSystem(self.E, self.A, self.B, self.C, L_, self.exact.copy_with("L", L_, Lx))

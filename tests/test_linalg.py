@@ -1,4 +1,6 @@
 """Numerics kernel: ranks, X Σ = Ψ, detectability, pencils, pole placement."""
+import warnings
+
 import cvxpy as cp
 import numpy as np
 import pytest
@@ -75,9 +77,17 @@ def lmi_detectable(F, G) -> bool:
     M = F.T @ P + P @ F - Y @ G - G.T @ Y.T
     prob = cp.Problem(cp.Maximize(t), [P >> np.eye(k), P << 1e3 * np.eye(k), cp.norm(Y, "fro") <= 1e5, t <= 1,
                                        (M + M.T) / 2 << -t * np.eye(k)])
-    prob.solve(solver=cp.CLARABEL)
+    with warnings.catch_warnings():  # an inaccurate solve is re-checked below instead
+        warnings.simplefilter("ignore", UserWarning)
+        prob.solve(solver=cp.CLARABEL)
     assert prob.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE), prob.status
-    return t.value > 1e-4
+    if t.value <= 1e-4:
+        return False
+    # re-check the certificate ourselves, not the solver's word
+    Pv, Yv = P.value, Y.value
+    Mv = F.T @ Pv + Pv @ F - Yv @ G - G.T @ Yv.T
+    assert np.linalg.eigvalsh(Pv).min() > 0 and np.linalg.eigvalsh((Mv + Mv.T) / 2).max() < 0
+    return True
 
 
 @given(st.integers(1, 3), st.integers(0, 2), st.lists(st.sampled_from([-2.0, -0.5, 0.0, 0.7, 1.5]), min_size=2, max_size=2),

@@ -218,3 +218,29 @@ def free_choice_dependencies(family, r_tilde: int, B, z1: str, z2: str, tol: flo
             second |= {i for i in range(Dq.shape[0]) if np.max(np.abs(Dq[i]), initial=0) > tol * family.scale}
     out["J"] = deps(first | second)
     return out
+
+
+def n_block_claims(ch: str, des, ex, dep: dict) -> dict:
+    """The claims on N of §3.4/§6.4: its blocks N11 … N22 and N itself (exact alongside),
+    eig(N), and 'N22 Hurwitz but N not', with dependencies computed by
+    :func:`free_choice_dependencies`."""
+    from ..claims import fmt_num
+
+    law = "(3.16)-(3.19)" if ch == "ch3" else "(6.16)-(6.18)"
+    unique = f"Unique: every solution of {law} has this value (computed over the whole solution set)."
+    rt = des.r_tilde
+    Nb, NX = des.N_blocks, ex["N"]
+    blocks = {"N11": (slice(0, rt), slice(0, rt)), "N12": (slice(0, rt), slice(rt, None)),
+              "N21": (slice(rt, None), slice(0, rt)), "N22": (slice(rt, None), slice(rt, None)),
+              "N": (slice(None), slice(None))}
+    out = {f"{ch}.{k}": matrix_claim(Nb[r, c], NX[r, c], depends_on=dep[k], note=None if dep[k] else unique)
+           for k, (r, c) in blocks.items()}
+    eigN = np.linalg.eigvals(Nb)
+    n12_fixed_zero = not dep["N12"] and np.allclose(Nb[:rt, rt:], 0)
+    out[f"{ch}.eig_N"] = Recomputed(list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"]))
+                                    if n12_fixed_zero else dep["N"])
+    n22 = des.n22_eigenvalues
+    out[f"{ch}.N_not_hurwitz"] = Recomputed(
+        bool(np.all(n22.real < 0) and not np.all(eigN.real < 0)),
+        display=f"eig N22 = {{{', '.join(fmt_num(x.real) for x in n22)}}}, max Re eig(N) = {fmt_num(max(eigN.real))}")
+    return out, unique

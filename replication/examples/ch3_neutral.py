@@ -17,8 +17,8 @@ from ..simulate.neutral_dde import difference_operator_radius, simulate_neutral
 from ..simulate.sliding import simulate_sliding
 from ..systems import NeutralSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim as shared_cond_claim,
-                      error_simulation, exact_agreement_finding, fmt_matrix, free_choice_dependencies, p_rank_finding, matrix_claim,
-                      sliding_claims)
+                      error_simulation, exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, n_block_claims,
+                      p_rank_finding, sliding_claims)
 
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
@@ -163,12 +163,8 @@ def run() -> ChapterResult:
     rc["ch3.cond_3_25"] = cond_claim("(3.25)")
     family = direct.neutral_direct(sys_, des.r_tilde)
     dep = free_choice_dependencies(family, des.r_tilde, sys_.B, "ch3.Z1", "ch3.Z2")
-    unique = "Unique: every solution of (3.16)-(3.19) has this value (computed over the whole solution set)."
-    Nb, NX = des.N_blocks, ex["N"]
-    blocks = {"N11": (Nb[:1, :1], NX[:1, :1]), "N12": (Nb[:1, 1:], NX[:1, 1:]), "N21": (Nb[1:, :1], NX[1:, :1]),
-              "N22": (Nb[1:, 1:], NX[1:, 1:]), "N": (Nb, NX)}
-    for k, (fv, xv) in blocks.items():
-        rc[f"ch3.{k}"] = matrix_claim(fv, xv, depends_on=dep[k], note=None if dep[k] else unique)
+    nclaims, unique = n_block_claims("ch3", des, ex, dep)
+    rc.update(nclaims)
     own = des.residuals()
     for k in ("M", "T", "Jd", "J", "H"):
         rc[f"ch3.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=dep[k], note=None if dep[k] else unique)
@@ -183,18 +179,8 @@ def run() -> ChapterResult:
                                      f"H = P B = [{fmt_num((PRINTED_P @ sys_.B)[0, 0])}; {fmt_num((PRINTED_P @ sys_.B)[1, 0])}], "
                                      "not the printed H = [0; 1], which the correct P does give."
                                      + ("" if dep["P"] else f" {unique}")))
-    eigN = np.linalg.eigvals(Nb)
-    n12_fixed_zero = not dep["N12"] and np.allclose(Nb[:1, 1:], 0)
-    rc["ch3.eig_N"] = Recomputed(list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"])) if n12_fixed_zero
-                                 else dep["N"])
     rc["ch3.dim_e"] = matrix_claim([[des.r_tilde, sys_.p - des.r_tilde]],
                                    display=f"dim e_y = r~ = {des.r_tilde}, dim e_1 = p - r~ = {sys_.p - des.r_tilde}")
-    n22_hurwitz = bool(np.all(np.real(des.n22_eigenvalues) < 0))
-    n_hurwitz = bool(np.all(np.real(eigN) < 0))
-    rc["ch3.N_not_hurwitz"] = Recomputed(n22_hurwitz and not n_hurwitz,
-                                         display=f"N22 eigenvalues {{{', '.join(fmt_num(x.real) for x in des.n22_eigenvalues)}}}, "
-                                                 f"max Re eig(N) = {fmt_num(max(eigN.real))}")
-
     # Figure 3.1: the error equation
     sim = error_simulation(des, E0, T_END, H_STEP)
     rc.update(sliding_claims("ch3", "fig31", des, sim, E0, GAMMA1, T_END, "ch3.e0"))

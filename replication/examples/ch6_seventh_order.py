@@ -14,8 +14,8 @@ from ..observers import descriptor_corollaries as cor
 from ..simulate.sliding import simulate_sliding
 from ..systems import DescriptorSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim, error_simulation,
-                      exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, p_rank_finding,
-                      sliding_claims)
+                      exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, n_block_claims,
+                      p_rank_finding, sliding_claims)
 
 #: §6.4: A, B, C, E, L as printed
 DATA = dict(
@@ -204,22 +204,11 @@ def run() -> ChapterResult:
     rc["ch6.Z2"] = matrix_claim(des.Z2, ex["Z2"])
     rc["ch6.cond_6_52"] = cond_claim(conds["(6.52)"])
     dep = free_choice_dependencies(direct.descriptor_direct(sys_, des.r_tilde), des.r_tilde, sys_.B, "ch6.Z1", "ch6.Z2")
-    unique = "Unique: every solution of (6.16)-(6.18) has this value (computed over the whole solution set)."
-    Nb, NX = des.N_blocks, ex["N"]
-    blocks = {"N11": (Nb[:1, :1], NX[:1, :1]), "N12": (Nb[:1, 1:], NX[:1, 1:]), "N21": (Nb[1:, :1], NX[1:, :1]),
-              "N22": (Nb[1:, 1:], NX[1:, 1:]), "N": (Nb, NX)}
-    for k, (fv, xv) in blocks.items():
-        rc[f"ch6.{k}"] = matrix_claim(fv, xv, depends_on=dep[k], note=None if dep[k] else unique)
+    nclaims, unique = n_block_claims("ch6", des, ex, dep)
+    rc.update(nclaims)
     for k in ("J", "H"):
         rc[f"ch6.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=dep[k], note=None if dep[k] else unique)
     rc["ch6.dim_e"] = matrix_claim([[des.r_tilde, sys_.p - des.r_tilde]])
-    eigN = np.linalg.eigvals(Nb)
-    n12_fixed_zero = not dep["N12"] and np.allclose(Nb[:1, 1:], 0)
-    rc["ch6.eig_N"] = Recomputed(list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"])) if n12_fixed_zero
-                                 else dep["N"])
-    rc["ch6.N_not_hurwitz"] = Recomputed(bool(np.all(des.n22_eigenvalues.real < 0) and not np.all(eigN.real < 0)),
-                                         display=f"eig N22 = {{{', '.join(fmt_num(x.real) for x in des.n22_eigenvalues)}}}, "
-                                                 f"max Re eig(N) = {fmt_num(max(eigN.real))}")
     sim = error_simulation(des, E0, T_END, H_STEP)
     rc.update(sliding_claims("ch6", "fig61", des, sim, E0, GAMMA1, T_END, "ch6.e0"))
 

@@ -17,7 +17,7 @@ the rational thesis data, in exact arithmetic (sympy), through the two ``Ops`` b
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
@@ -300,6 +300,10 @@ class DesignBase:
     achieved_poles: tuple
     fixed_modes: tuple
     placement_method: str
+    system: object = field(default=None, repr=False)
+    conditions: tuple = ()
+    Sigma: np.ndarray = field(default=None, repr=False)
+    Psi: np.ndarray = field(default=None, repr=False)
 
     @property
     def N_blocks(self) -> np.ndarray:

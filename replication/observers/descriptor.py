@@ -109,11 +109,7 @@ def conditions(sys: DescriptorSystem, *, exact: bool = False, rtol=None) -> list
 class DescriptorDesign(DesignBase):
     """A designed observer (6.3) for z = L x (see :class:`DesignBase`)."""
 
-    system: DescriptorSystem = field(default=None, repr=False)
     Au: np.ndarray = None
-    conditions: tuple = ()
-    Sigma: np.ndarray = field(default=None, repr=False)
-    Psi: np.ndarray = field(default=None, repr=False)
 
     kind = KIND
 

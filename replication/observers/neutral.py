@@ -131,11 +131,7 @@ def _exact_L2(sys, part: Partition):
 class NeutralDesign(DesignBase):
     """A designed observer (3.2) for z = L̃ x̃ (see :class:`DesignBase`), with J_d."""
 
-    system: NeutralSystem = field(default=None, repr=False)
     Jd: np.ndarray = None
-    conditions: tuple = ()
-    Sigma: np.ndarray = field(default=None, repr=False)
-    Psi: np.ndarray = field(default=None, repr=False)
 
     kind = KIND
 
