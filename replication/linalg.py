@@ -24,7 +24,7 @@ Conventions (used by every chapter):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
@@ -126,21 +126,6 @@ def exact_rank(M) -> int:
     if 0 in E.shape:
         return 0
     return int(DomainMatrix.from_Matrix(E).convert_to(sp.QQ).rank())
-
-
-@dataclass(frozen=True)
-class RankAgreement:
-    float_rank: RankDecision
-    exact: int
-
-    @property
-    def agree(self) -> bool:
-        return self.float_rank.rank == self.exact
-
-
-def rank_float_and_exact(M_float, M_exact) -> RankAgreement:
-    """Decide the rank both ways; callers report whether float and exact agree."""
-    return RankAgreement(rank_decision(M_float), exact_rank(M_exact))
 
 
 def pinv(M, rtol: float | None = None) -> np.ndarray:

@@ -5,7 +5,6 @@ import pytest
 from replication import claims
 from replication.claims import ERRATUM, DIFFERS, NOT_CHECKABLE, REPRODUCED, PrintedClaim, Recomputed, decide
 from replication.examples import CHAPTERS, ch3_neutral
-import importlib
 
 
 @pytest.fixture(scope="module")

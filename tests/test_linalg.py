@@ -5,7 +5,7 @@ import cvxpy as cp
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
 from replication import linalg

@@ -1,6 +1,4 @@
 """Chapter 3: the design on random neutral systems, Theorem 2's equivalences, and §3.4."""
-import dataclasses
-
 import numpy as np
 import pytest
 from hypothesis import given, settings

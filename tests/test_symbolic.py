@@ -12,7 +12,6 @@ import pytest
 import sympy as sp
 from sympy import Matrix, eye, zeros
 
-import symbolic
 from symbolic import STATUSES, Step, run_all
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -83,7 +83,7 @@ def reaching_time_bound(design, sim) -> tuple[float, float]:
     return eta, (ey0 / eta if eta > 0 else np.inf)
 
 
-def sliding_claims(ch: str, fig: str, design, sim, e0, gamma: float, t_end: float, assumption: str) -> dict:
+def sliding_claims(ch: str, fig: str, design, sim, e0, t_end: float, assumption: str) -> dict:
     """The three behaviour claims of Figs. 3.1/6.1: finite-time reaching, Theorem 1's
     bound, convergence of e while N is not Hurwitz."""
     from ..claims import fmt_num
@@ -92,7 +92,6 @@ def sliding_claims(ch: str, fig: str, design, sim, e0, gamma: float, t_end: floa
     after = sim.t > ts
     ey_after = float(np.max(np.abs(sim.s[after]))) if after.any() else float("nan")
     eta, bound = reaching_time_bound(design, sim)
-    e_end = float(np.linalg.norm(sim.x[-1]))
     printed_bound = ("Theorem 1 prints the bound as ||G y(0) - M z^(0)||/eta; M is p x r and z^ has p entries, so "
                      "M z^(0) is undefined (here p = {p}, r = {r}): the bound is read as ||e_y(0)||/eta = "
                      "||K z^(0) - G y(0)||/eta, with eta from the reaching condition along the trajectory.")

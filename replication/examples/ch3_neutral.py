@@ -183,7 +183,7 @@ def run() -> ChapterResult:
                                    display=f"dim e_y = r~ = {des.r_tilde}, dim e_1 = p - r~ = {sys_.p - des.r_tilde}")
     # Figure 3.1: the error equation
     sim = error_simulation(des, E0, T_END, H_STEP)
-    rc.update(sliding_claims("ch3", "fig31", des, sim, E0, GAMMA1, T_END, "ch3.e0"))
+    rc.update(sliding_claims("ch3", "fig31", des, sim, E0, T_END, "ch3.e0"))
 
     # Theorem 2 on random systems
     camp = theorem_campaign()
@@ -201,7 +201,6 @@ def run() -> ChapterResult:
     full = plant_simulation(des)
     rho = difference_operator_radius(sys_.E, sys_.F)
     e_full_vs_err = float(np.max(np.abs(full["e"] - (sim.x @ des.Q.T)))) if len(full["t"]) == len(sim.t) else float("nan")
-    zmax = float(np.max(np.abs(full["z"])))
     sol = full["sol"]
     jumps = [float(np.linalg.norm(sol.dx(float(k) * TAU) - sol.dx_left(float(k) * TAU))) for k in range(int(T_END / TAU))]
     root, k_chain = neutral_chain_root(sys_, TAU, k=10)

@@ -210,7 +210,7 @@ def run() -> ChapterResult:
         rc[f"ch6.{k}"] = matrix_claim(getattr(des, k), ex[k], depends_on=dep[k], note=None if dep[k] else unique)
     rc["ch6.dim_e"] = matrix_claim([[des.r_tilde, sys_.p - des.r_tilde]])
     sim = error_simulation(des, E0, T_END, H_STEP)
-    rc.update(sliding_claims("ch6", "fig61", des, sim, E0, GAMMA1, T_END, "ch6.e0"))
+    rc.update(sliding_claims("ch6", "fig61", des, sim, E0, T_END, "ch6.e0"))
 
     # Theorem 2 and its proof
     camp = theorem_campaign()

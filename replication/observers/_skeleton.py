@@ -24,7 +24,7 @@ import sympy as sp
 
 from .. import linalg
 from ..conditions import Condition, detectable
-from ..errors import InvalidSystem, ObserverDoesNotExist
+from ..errors import InvalidSystem
 
 
 # ----------------------------------------------------------------- backends
@@ -338,9 +338,3 @@ def assemble(part: Partition, res: SkeletonResult, X: dict, B, gamma: float, p: 
                fixed_modes=pl.fixed_modes, placement_method=pl.method)
     extra = {k: back @ v for k, v in X.items() if k not in ("M", "T", "P")}
     return out, extra
-
-
-def require(cond: Condition, message: str, design=None) -> None:
-    """Raise ObserverDoesNotExist naming the condition when it fails."""
-    if not cond.holds:
-        raise ObserverDoesNotExist(f"{message}: {cond.label} fails ({cond.detail})", cond, design)

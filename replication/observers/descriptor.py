@@ -22,7 +22,7 @@ without the [L2 0] row, is equivalent to the latter given (6.23).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

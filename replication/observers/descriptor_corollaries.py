@@ -30,9 +30,8 @@ from .. import linalg
 from ..conditions import Condition, crhp_rank_equality, rank_equality
 from ..errors import InvalidSystem
 from ..systems import DescriptorSystem
-from ._skeleton import partition_L
+from ._skeleton import FloatOps, partition_L
 from .descriptor import solve_Au
-from ._skeleton import FloatOps
 
 
 def unknown_input_parts(sys: DescriptorSystem, rtol=None):
@@ -116,7 +115,6 @@ def corollary3_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
     Ared = m["Au"] - Q1inv_Qu1
     rhs = np.vstack([R, sys.C, L2])
     c1 = rank_equality("(6.72)", "Corollary 3 Condition 1", np.vstack([R, L2 @ Ared, sys.C, L2]), rhs, rtol=rtol)
-    k = L2.shape[0]
     X = np.vstack([L2, np.zeros((R.shape[0] + sys.C.shape[0], sys.N))])
     Y = np.vstack([L2 @ Ared, -R, -sys.C])
     c2 = crhp_rank_equality("(6.73)", "Corollary 3 Condition 2, for all Re s >= 0", X, Y, rhs, rtol=rtol)

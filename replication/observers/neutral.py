@@ -15,7 +15,7 @@ E = [Ẽ 0], A = [Ã 0], A_d = [Ã_d F̃], C = [C̃ 0], L = [L̃ 0].  Theorem 1 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
