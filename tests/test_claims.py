@@ -47,16 +47,30 @@ def test_transposed_and_set_parsing():
     assert list(vals) == [-4, 0]
 
 
-def test_every_non_reproduced_verdict_has_a_note(ch3):
+@pytest.fixture(scope="module")
+def ch6():
     from replication.examples import ch6_seventh_order
 
-    res6 = ch6_seventh_order.run()
-    for v in ch3[1] + claims.evaluate("ch6", res6.recomputed):
+    return ch6_seventh_order.run()
+
+
+def test_every_non_reproduced_verdict_has_a_note(ch3, ch6):
+    for v in ch3[1] + claims.evaluate("ch6", ch6.recomputed):
         assert v.verdict in claims.VERDICTS + claims.UNCOUNTED
         if v.verdict == claims.ERRATUM:
             assert v.erratum_kind in claims.ERRATUM_KINDS, v.id
         if v.verdict in claims.VERDICTS and v.verdict != REPRODUCED:
             assert v.note and v.note.strip(), v.id
+
+
+def test_figures_of_chapters_3_and_6_are_drawn_readable(ch3, ch6, tmp_path):
+    """Figs. 3.1 and 6.1 and the full-plant figures: ``style.save`` refuses an unreadable figure."""
+    from replication import figures
+
+    for res in (ch3[0], ch6):
+        for f in res.figures:
+            figures.make(f.name, res, tmp_path)
+            assert (tmp_path / "figures" / "svg" / f"{f.name}.svg").stat().st_size > 1000
 
 
 def test_every_claim_of_every_chapter_is_recomputed():

@@ -156,6 +156,7 @@ DRIVERS = {
         fig, ax = style.figure()
         for i in range(20):
             ax.plot(range(2000), [((j * (i + 3)) % 97) / 97 for j in range(2000)])
+        ax.set(xlabel="j [-]", ylabel="y [-]")  # style.save refuses a figure without axis labels
         while True:
             style.save(fig, OUT, "loop")
     """,

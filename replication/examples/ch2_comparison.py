@@ -1142,8 +1142,8 @@ def _figures() -> list[FigureSpec]:
     cl = (f"{CHAPTER}.plant", f"{CHAPTER}.noise", f"{CHAPTER}.smo", f"{CHAPTER}.neso", f"{CHAPTER}.equal_noise",
           f"{CHAPTER}.controller", f"{CHAPTER}.profile", f"{CHAPTER}.integration")
     P = f"{CHAPTER}."
-    what = ("position and velocity estimation errors (estimate minus plant) of the HGO, SMO and NESO (and, beyond "
-            f"the thesis, the linear ESO, grey) for the step u = {U_STEP:g} N m")
+    what = ("(a) position and (b) velocity estimation errors (estimate minus plant) of the HGO, SMO and NESO "
+            f"(and, beyond the thesis, the linear ESO, grey) for the step u = {U_STEP:g} N m")
     loops = ("closed-loop responses with the SMO (state feedback) and the NESO (ADRC) on the trapezoidal profile: "
              "(a) position and reference, (b) tracking error r - y, (c) control torque")
     return [

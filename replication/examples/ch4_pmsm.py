@@ -168,13 +168,14 @@ FIGURES = [
                "primary and variant; first arrival and the start of sustained sliding marked.", _FIG_CLAIMS["fig4_2"],
                _COMMON + ("ch4.fig42_operating_point",),
                quote="It can be seen that sliding occurs on the plane e_y(t) = 0."),
-    FigureSpec("fig4_3", "1 pu speed step: i_q (with its reference) and ω, ω̂. Left: primary (stops within "
-               "milliseconds); right: variant, 1.5 s (the Fig. 4.5 run before its load).", _FIG_CLAIMS["fig4_3"], _COMMON,
+    FigureSpec("fig4_3", "1 pu speed step: i_q (with its reference) and ω, ω̂. Top, (a)-(b): primary (stops within "
+               "milliseconds); bottom, (c)-(d): variant, 1.5 s (the Fig. 4.5 run before its load).", _FIG_CLAIMS["fig4_3"], _COMMON,
                quote="The resulting q-axis current variation and the speed response is shown in Fig 4.3."),
-    FigureSpec("fig4_4", "e_y(t), e_1(t) over the first 200 ms of the speed step, primary and variant.",
+    FigureSpec("fig4_4", "e_y(t), e_1(t) over the first 200 ms of the speed step: (a)-(b) primary, (c)-(d) variant.",
                _FIG_CLAIMS["fig4_4"], _COMMON, quote="(only the first 200ms is shown)"),
-    FigureSpec("fig4_5", "Load step T_l = 0.2 at 1.5 s (variant): i_q and ω, ω̂ with the machine's load and with "
-               "the design's D.", _FIG_CLAIMS["fig4_5"], _COMMON + ("ch4.load_units",),
+    FigureSpec("fig4_5", "Load step T_l = 0.2 at 1.5 s (variant), the machine's load (solid) and the design's D "
+               "(dashed) overlaid: (a) i_q, (b) ω, (c) the speed estimation error ω − ω̂, (d) the difference of the two "
+               "speeds.", _FIG_CLAIMS["fig4_5"], _COMMON + ("ch4.load_units",),
                quote="motor speed gradually recovers after this load disturbance back to the set speed 0.1 pu."),
     FigureSpec("fig4_6", "e_y(t), e_1(t) around the load step (variant), machine's load vs design's D; inset: the "
                "saw-tooth of a sampled sign term.", _FIG_CLAIMS["fig4_6"],
@@ -183,7 +184,8 @@ FIGURES = [
     FigureSpec("fig4_7", "Observer model with R_s, L_d, L_q +10 % (variant): i_q, î_q and ω, ω̂, against the "
                "nominal observer's run.", _FIG_CLAIMS["fig4_7"], _COMMON + ("ch4.param_signs",),
                quote="the proposed observer shows robust behavior even under parameter variations."),
-    FigureSpec("fig4_8", "e_y(t), e_1(t) over the first 200 ms for all 8 sign patterns of ±10 % (variant), sliding "
-               "onsets marked.", _FIG_CLAIMS["fig4_8"], _COMMON + ("ch4.param_signs",),
+    FigureSpec("fig4_8", "(a) e_y(t), (b) e_1(t) over the first 200 ms for all 8 sign patterns of ±10 % on R_s, L_d, "
+               "L_q (variant; eight colours, dashed where the L_d error is negative, so that runs which coincide stay "
+               "visible), (c) the onset of sustained sliding of each, against the text's 'about 160 ms'.", _FIG_CLAIMS["fig4_8"], _COMMON + ("ch4.param_signs",),
                quote="showing the typical sliding mode switching after about 160ms."),
 ]

@@ -39,10 +39,11 @@ def draw_open_loop(result, out_root, name: str, condition: str, caption: str) ->
                   label=f"{o} (beyond the thesis)" if extra else o, zorder=1 if o == "SMO" else 2)
         ax[0].plot(t, d[o]["e_pos"], **kw)
         ax[1].plot(t, d[o]["e_vel"], **kw)
-    ax[0].set(ylabel="position error [rad]", title=f"{caption} (substitute data)")
-    ax[1].set(ylabel="velocity error [rad/s]", xlabel="t [s]")
-    ax[0].legend(loc="upper right", ncol=4, fontsize=7)
-    fig.tight_layout()
+    fig.suptitle(f"{caption} (substitute data)")
+    ax[0].set(ylabel="position error [rad]", title="(a) position estimation error")
+    ax[1].set(ylabel="velocity error [rad/s]", xlabel="t [s]", title="(b) velocity estimation error")
+    ax[0].legend(loc="upper right", ncol=4)
+    style.tight_layout(fig)
     style.save(fig, out_root, name)
 
 

@@ -28,15 +28,15 @@ def make(result, out_root, name: str) -> None:
     own = d["own"]
     ax[0].semilogy(own["t"], np.maximum(np.linalg.norm(own["e"], axis=1), LOG_FLOOR), color="C0",
                    label=r"robot's $f = (0, 0, 0, -3.33 \sin x_3)$")
-    ax[0].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$", ylim=(LOG_FLOOR, 1e7),
+    ax[0].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$ [rad, rad/s]", ylim=(LOG_FLOOR, 1e7),
               title=r"(a) $z = (x_3, x_4)$, $N_{22}$ placed at $\{-1, -2\}$")
-    ax[0].legend(loc="lower left", fontsize=7)
+    ax[0].legend(loc="lower left")
     st = d["structured"]
     ax[1].plot(st["t"], st["ey"][:, 0], color="C2", label=r"$e_y$")
     ax[1].semilogy(st["t"], np.maximum(np.linalg.norm(st["e"], axis=1), LOG_FLOOR), color="C0", label=r"$\|e\|$")
     ax[1].set_yscale("symlog", linthresh=1e-6)
     ax[1].axvline(st["reaching"], color="k", lw=0.6, ls=":")
-    ax[1].set(xlabel="t [s]", title=r"(b) $z = (x_2, x_3, x_4)$, structured LMI, $\Gamma_1 = 1$")
-    ax[1].legend(loc="upper right", fontsize=7)
-    fig.tight_layout()
+    ax[1].set(xlabel="t [s]", ylabel=r"$e_y$ [rad/s], $\|e\|$ [rad, rad/s]", title=r"(b) $z = (x_2, x_3, x_4)$, structured LMI, $\Gamma_1 = 1$")
+    ax[1].legend(loc="upper right")
+    style.tight_layout(fig)
     style.save(fig, out_root, name)

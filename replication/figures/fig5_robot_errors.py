@@ -38,9 +38,9 @@ def make(result, out_root, name: str) -> None:
     ts = runs["slide"]["reaching"]
     ax[0].plot([ts], [0.0], "o", color="k", ms=4)
     ax[0].annotate(f"$t_s$ = {ts:.3f} s", (ts, 0.0), textcoords="offset points", xytext=(14, -12))
-    ax[0].set(xlabel="t [s]", ylabel=r"$e_y = x_2 - \hat z_1$", title="(a) sliding variable")
-    ax[0].legend(loc="center right", fontsize=7)
-    ax[1].set(xlabel="t [s]", ylabel=r"$e_{x_3} = x_3 - \hat z_2$", title="(b) link-angle error")
-    ax[2].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$", title="(c) estimation error", ylim=(LOG_FLOOR, 10))
-    fig.tight_layout()
+    ax[0].set(xlabel="t [s]", ylabel=r"$e_y = x_2 - \hat z_1$ [rad/s]", title="(a) sliding variable")
+
+    ax[1].set(xlabel="t [s]", ylabel=r"$e_{x_3} = x_3 - \hat z_2$ [rad]", title="(b) link-angle error")
+    ax[2].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$ [rad, rad/s]", title="(c) estimation error", ylim=(LOG_FLOOR, 10))
+    style.tight_layout_legend_below(fig, ax[0].get_lines()[:len(runs)], ncol=len(runs))
     style.save(fig, out_root, name)

@@ -30,9 +30,9 @@ def make(result, out_root, name: str) -> None:
     bad = d["bad"]
     if np.isfinite(bad["stopped"]):
         ax[1].annotate(f"stopped at {bad['stopped']:.2f} s", (bad["stopped"], np.linalg.norm(bad["e"][-1])),
-                       textcoords="offset points", xytext=(-90, -4), fontsize=7)
-    ax[0].set(xlabel="t [s]", ylabel=r"$e_y$", title="(a) sliding variable", ylim=(-2, 6))
-    ax[0].legend(loc="upper left", fontsize=7)
-    ax[1].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$", title="(b) estimation error", ylim=(LOG_FLOOR, 1e4))
-    fig.tight_layout()
+                       textcoords="offset points", xytext=(0, -8), ha="center", va="top", fontsize=style.NOTE_FS)
+    ax[0].set(xlabel="t [s]", ylabel=r"$e_y$ [rad/s]", title="(a) sliding variable", ylim=(-2, 6))
+    style.legend_outside(ax[1], handles=ax[0].get_lines())
+    ax[1].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$ [rad, rad/s]", title="(b) estimation error", ylim=(LOG_FLOOR, 1e4))
+    style.tight_layout(fig)
     style.save(fig, out_root, name)

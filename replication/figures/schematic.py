@@ -21,6 +21,8 @@ LW = 0.8  #: line width [pt] of wires and outlines: thin, black
 FS = 8.5  #: label font size [pt]: legible when a 6.5 in figure is shown at page width
 #: light fill and edge colour of the coloured areas (blue/red as Fig. 2.3's text asks; grey groups)
 AREAS = {"blue": ("#e4edf9", "#1f4e9c"), "red": ("#fbe4e1", "#c0392b"), "grey": ("#efefef", "#777777")}
+#: length [in] of the last segment's stub that carries the arrow head (the head is 0.0625 in long)
+_HEAD_STUB = 0.05
 _Z = {"area": 0, "frame": 1, "wire": 2, "node": 3, "text": 4}
 
 
@@ -101,15 +103,22 @@ class Diagram:
         ``label`` is written beside segment ``seg`` (default: the first) at fraction ``pos``,
         on ``side`` ('above', 'below', 'left', 'right'; default above/right).
         """
-        xs, ys = zip(*pts)
         ls = (0, (3, 2)) if dashed else "-"
-        if len(pts) > 2:
-            self.ax.add_line(Line2D(xs[:-1], ys[:-1], lw=LW, color=color, ls=ls,
-                                    solid_capstyle="butt", zorder=_Z["wire"]))
-        style_ = "-|>,head_length=0.45,head_width=0.2" if arrow else "-"
-        self.ax.add_patch(FancyArrowPatch(pts[-2], pts[-1], arrowstyle=style_, mutation_scale=10,
-                                          lw=LW, color=color, ls=ls, shrinkA=0, shrinkB=0,
-                                          zorder=_Z["wire"]))
+        pts = [tuple(map(float, p)) for p in pts]
+        line = list(pts)
+        if arrow:  # the line stops where the arrow head's stub begins, so the head keeps its point
+            (x0, y0), (x1, y1) = pts[-2], pts[-1]
+            length = max(abs(x1 - x0), abs(y1 - y0))
+            k = min(1.0, _HEAD_STUB / length) if length else 1.0
+            line[-1] = (x1 - k * (x1 - x0), y1 - k * (y1 - y0))
+        # every segment is one line (drawn and pixel-snapped alike in every backend); the arrow
+        # head is a patch on a stub of the last segment
+        xs, ys = zip(*line)
+        self.ax.add_line(Line2D(xs, ys, lw=LW, color=color, ls=ls, solid_capstyle="butt", zorder=_Z["wire"]))
+        if arrow:
+            self.ax.add_patch(FancyArrowPatch(line[-1], pts[-1], arrowstyle="-|>,head_length=0.45,head_width=0.2",
+                                              mutation_scale=10, lw=LW, color=color, shrinkA=0, shrinkB=0,
+                                              zorder=_Z["wire"]))
         if label is not None:
             self.wire_label(pts, label, seg=seg, pos=pos, side=side, fs=fs)
 
