@@ -30,8 +30,8 @@ __all__ = ["problems", "check", "OVERLAP_PX", "FRAME_CLEARANCE_PX", "FIGURE_CLEA
 OVERLAP_PX = 1.0
 #: a text inside an axes keeps this far from the spines (at 100 dpi), so it never touches the frame
 FRAME_CLEARANCE_PX = 2.0
-#: the unit of an axis label: "[...]" at its end
-_UNIT = re.compile(r"\[[^\]]+\]\s*$")
+#: the unit of an axis label: "[...]" at its end, or before a closing remark in parentheses
+_UNIT = re.compile(r"\[[^\]]+\](\s*\([^)]*\))?\s*$")
 #: every text keeps this far from the figure's edge (at 100 dpi): glyphs are hinted wider at low
 #: resolution, and a title that ends exactly at the edge is cut at 70 dpi
 FIGURE_CLEARANCE_PX = 3.0

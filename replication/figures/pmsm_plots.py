@@ -12,8 +12,8 @@ from . import style
 
 __all__ = ["fig4_2", "fig4_3", "fig4_4", "fig4_5", "fig4_6", "fig4_7", "fig4_8"]
 
-PRIMARY_LABEL = r"primary: (4.55) with $\hat\omega$"
-VARIANT_LABEL = r"variant: (4.55) with $\omega$"
+PRIMARY_LABEL = r"(4.55) with $\hat\omega$ (sensorless)"
+VARIANT_LABEL = r"(4.55) with $\omega$ (measured speed)"
 #: the window of Figs. 4.4 and 4.8 (s) and of the primary runs' plots (they stop within ms)
 WINDOW_S = 0.2
 
@@ -39,7 +39,7 @@ def _mark_sliding(ax, ts: float, y=0.0) -> None:
 def fig4_2(result, out_root, name: str) -> None:
     """e_y, e_1 and the phase plane from Fig. 4.2's initial errors, both configurations."""
     runs = [(result.data["primary"]["fig42"], PRIMARY_LABEL, "-"), (result.data["variant"]["fig42"], VARIANT_LABEL, "--")]
-    fig, ax = style.figure(1, 3, figsize=(10.5, 3.3))
+    fig, ax = style.figure(1, 3, figsize=(10.5, 3.6))
     for run, lab, ls in runs:
         ax[0].plot(_ms(run.t_s), run["e_y"], ls, label=lab)
         ax[1].plot(_ms(run.t_s), run["e_1"], ls, label=lab)
@@ -54,8 +54,7 @@ def fig4_2(result, out_root, name: str) -> None:
     ax[0].set(xlabel="t [ms]", ylabel=r"$e_y$ [pu]", title=r"(a) $e_y(t)$", xlim=(-3, 80))
     ax[1].set(xlabel="t [ms]", ylabel=r"$e_1$ [pu]", title=r"(b) $e_1(t)$", xlim=(-3, 80))
     ax[2].set(xlabel=r"$e_y$ [pu]", ylabel=r"$e_1$ [pu]", title=r"(c) $(e_y, e_1)$ plane")
-    style.legend_outside(ax[2])
-    style.tight_layout(fig)
+    style.tight_layout_legend_below(fig, ax[2].get_lines(), ncol=2)
     style.save(fig, out_root, name)
 
 
@@ -82,11 +81,11 @@ def fig4_3(result, out_root, name: str) -> None:
     _currents_speed(ax[0], ax[1], p, 1e3, "ms")
     for a in ax[:2]:
         _stop_note(a, p)
-    ax[0].set(title="(a) primary: $i_q$")
-    ax[1].set(title=r"(b) primary: $\omega$, $\hat\omega$", ylim=(-2, 2))
+    ax[0].set(title=r"(a) $\hat\omega$ in (4.55): $i_q$")
+    ax[1].set(title=r"(b) $\hat\omega$ in (4.55): $\omega$, $\hat\omega$", ylim=(-2, 2))
     _currents_speed(ax[2], ax[3], v)
-    ax[2].set(title="(c) variant: $i_q$")
-    ax[3].set(title=r"(d) variant: $\omega$, $\hat\omega$")
+    ax[2].set(title=r"(c) $\omega$ in (4.55): $i_q$")
+    ax[3].set(title=r"(d) $\omega$ in (4.55): $\omega$, $\hat\omega$")
     style.tight_layout(fig)
     style.save(fig, out_root, name)
 
@@ -107,7 +106,8 @@ def fig4_4(result, out_root, name: str) -> None:
         _stop_note(a, p)
         a.set_yscale("symlog", linthresh=1e-3)
     _errors(ax[2], ax[3], v, VARIANT_LABEL)
-    for a, t in zip(ax, ("(a) primary: $e_y$", "(b) primary: $e_1$", "(c) variant: $e_y$", "(d) variant: $e_1$")):
+    for a, t in zip(ax, (r"(a) $\hat\omega$ in (4.55): $e_y$", r"(b) $\hat\omega$ in (4.55): $e_1$", r"(c) $\omega$ in (4.55): $e_y$",
+                         r"(d) $\omega$ in (4.55): $e_1$")):
         a.set(xlabel="t [ms]", title=t, ylabel=r"$e_y$ [pu]" if "e_y" in t else r"$e_1$ [pu]")
     style.tight_layout(fig)
     style.save(fig, out_root, name)
