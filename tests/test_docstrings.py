@@ -17,6 +17,8 @@ MODULES = ["replication", "replication.systems", "replication.errors", "replicat
            "replication.observers.spec", "replication.observers.record", "replication.observers.stabilisation",
            "replication.observers.partition", "replication.observers.backends", "replication.observers.luenberger",
            "replication.observers.reduced_order", "replication.observers.utkin", "replication.interop",
+           "replication.design_cli", "replication.lazy", "replication.observers.normalisation",
+           "replication.observers.reaching", "replication.observers.redundancy",
            "replication.domain", "replication.observers.lipschitz_discrete", "replication.observers.discrete",
            "replication.simulate.discrete_sliding", "replication.simulate.sampled_data", "replication.evaluation",
            "replication.observers.uio"]

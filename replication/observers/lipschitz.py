@@ -25,13 +25,20 @@ any r ≥ 1 (:func:`printed_lmi_conforms`).  The LMI is solved with cvxpy and Cl
 strictly, with an explicit margin t: maximise t subject to R ≼ I (normalisation: the
 LMI is homogeneous), R ≽ t I and M ≼ −t I; feasible iff t > ``LMI_MARGIN``.  The solver's
 word is never taken: the assembled M and R are re-checked by their eigenvalues.
+
+The certificate is not unique, and the maximum-margin point is not either: an interior-point
+solver returns some point of the optimal face, whose T can be huge (‖Z2‖ ~ 1e11 at n = 512).
+The certificate is therefore chosen by a stated criterion (:func:`least_norm_certificate`):
+among the solutions with margin at least ``CERTIFICATE_MARGIN_FRACTION`` of the optimum, the one
+of least ‖T‖_F + tr R — strictly convex in T, so T is unique, and R is the least one that
+certifies it (Z2 = R⁻¹T then stays bounded: ‖Z2‖ ≈ 11 at n = 512, BENCH.md).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..conditions import Condition, Form, Role
-from ..errors import NumericallyUnreliable, ObserverDoesNotExist
+from ..errors import NotCertified, NumericallyUnreliable
 from ..formatting import fmt_num
 from ..systems import LipschitzSystem
 from ..tolerances import EPS, LMI_MARGIN, LMI_RECHECK_RTOL, LMI_RELIABLE_FACTOR
@@ -42,9 +49,19 @@ from .stabilisation import Stabilisation, StabilisationContext
 from .unknown_input import UnknownInputSpec
 
 __all__ = ["compressed", "reduced_blocks", "infeasibility_depth", "lmi_conditions", "SPEC", "LipschitzSpec", "LipschitzLMI", "design", "conditions", "lmi_blocks", "lmi_matrix", "lmi_condition",
-           "solve_lmi", "printed_lmi_conforms", "max_feasible_gamma"]
+           "solve_lmi", "solve_lmi_for_gamma", "least_norm_certificate", "certificate_margin", "printed_lmi_conforms",
+           "max_feasible_gamma", "CERTIFICATE_MARGIN_FRACTION"]
 
 LMI_LABEL = "(5.20) derived"
+#: When the solver gives no answer at γ (Clarabel fails for γ of 1e8 on the robot), the LMI is
+#: solved again at γ/LMI_GAMMA_STEP, γ/LMI_GAMMA_STEP², … (at most LMI_GAMMA_STEPS times): an
+#: infeasibility found at a smaller γ holds at γ, since M(γ) grows with γ.
+LMI_GAMMA_STEP = 100.0
+LMI_GAMMA_STEPS = 8
+#: the certificate is the least-norm solution with at least this fraction of the optimal margin
+#: (:func:`least_norm_certificate`): far enough inside for a well-conditioned R and a bounded T,
+#: close enough to keep half the robustness of the optimum
+CERTIFICATE_MARGIN_FRACTION = 0.5
 
 
 def lmi_matrix(R, T, beta1, beta2, F22, G2, P1, P2, gamma):
@@ -98,7 +115,8 @@ def lmi_blocks(sk, factor, part, Omega) -> dict:
     return dict(F22=F[1][1], G2=G[1], P1=L2 - Psi2 @ Sp @ Omega, P2=Pr @ Omega)
 
 
-def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True) -> dict:
+def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True, certificate: str = "least-norm",
+              fraction: float = CERTIFICATE_MARGIN_FRACTION) -> dict:
     """Solve the derived LMI with cvxpy + Clarabel (module docstring); re-check by eigenvalues.
 
     Parameters
@@ -108,12 +126,26 @@ def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True) -> dict:
     depth : bool, optional
         For an infeasible LMI also compute :func:`infeasibility_depth` (a second solve), which
         decides whether the failure is reliable; a bisection does not need it.
+    certificate : {"least-norm", "max-margin"}, optional
+        Which solution to return when feasible: the stated criterion of
+        :func:`least_norm_certificate` (a second solve; the default), or the solver's point of
+        the maximum-margin problem (enough to decide feasibility, as a bisection does).
+    fraction : float, optional
+        The fraction of the optimal margin the least-norm certificate keeps (the stated
+        criterion uses :data:`CERTIFICATE_MARGIN_FRACTION`; other values sample the
+        certificates for choice-invariance checks).
 
     Returns
     -------
     dict
-        status, margin t (solver), R, T, beta1, beta2, Z2 = R⁻¹T, max_eig_M, min_eig_R
-        (re-checked), feasible (bool: t > LMI_MARGIN and the re-check holds).
+        status, margin t (the optimum), R, T, beta1, beta2, Z2 = R⁻¹T, max_eig_M, min_eig_R
+        (re-checked), feasible (bool: t > LMI_MARGIN and the re-check holds), criterion (how
+        the certificate was chosen) and certificate_margin (its own margin).
+
+    Raises
+    ------
+    ValueError
+        ``certificate`` is neither "least-norm" nor "max-margin".
     """
     import cvxpy as cp
 
@@ -121,7 +153,7 @@ def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True) -> dict:
     if m == 0:  # p − r̃ = 0: no e_1, so Condition C has nothing to constrain (Z2 is empty)
         return dict(status="vacuous (p - r~ = 0: no e_1)", feasible=True, margin=float("inf"), vacuous=True,
                     R=np.zeros((0, 0)), T=np.zeros((0, k)), beta1=1.0, beta2=1.0, Z2=np.zeros((0, k)),
-                    max_eig_M=None, min_eig_R=None)
+                    max_eig_M=None, min_eig_R=None, criterion="vacuous (no e_1)", certificate_margin=None)
     G2r, P1c, P2c, U = reduced_blocks(G2, P1, P2)
     R, Tr = cp.Variable((m, m), symmetric=True), cp.Variable((m, U.shape[1]))
     b1, b2, t = cp.Variable(nonneg=True), cp.Variable(nonneg=True), cp.Variable()
@@ -136,11 +168,77 @@ def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True) -> dict:
     if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or t.value is None:
         return dict(status=prob.status, feasible=False, margin=None,
                     depth=infeasibility_depth(F22, G2, P1, P2, gamma) if depth else None)
-    sol = _recheck(prob.status, float(t.value), R.value, Tr.value @ U.T, float(b1.value), float(b2.value),
-                   F22, G2, P1, P2, gamma)
+    t_opt, point, criterion = float(t.value), (R.value, Tr.value, float(b1.value), float(b2.value)), "maximum margin"
+    if certificate == "least-norm" and t_opt > LMI_MARGIN:
+        chosen = least_norm_certificate(F22, G2r, P1c, P2c, gamma, fraction * t_opt)
+        if chosen is None:
+            criterion = "maximum margin (the least-norm solve gave no solution)"
+        else:
+            point, criterion = chosen, f"least ||T||_F + tr R at {fraction:g} of the optimal margin"
+    elif certificate not in ("least-norm", "max-margin"):
+        raise ValueError(f"certificate must be 'least-norm' or 'max-margin', not {certificate!r}")
+    Rv, Tv, bv1, bv2 = point
+    sol = _recheck(prob.status, t_opt, Rv, Tv @ U.T, bv1, bv2, F22, G2, P1, P2, gamma)
+    sol["criterion"] = criterion
+    sol["certificate_margin"] = certificate_margin(sol) if sol.get("Z2") is not None else None
     if not sol["feasible"] and depth:
         sol["depth"] = infeasibility_depth(F22, G2, P1, P2, gamma)
     return sol
+
+
+def least_norm_certificate(F22, G2, P1, P2, gamma, margin: float):
+    """The certificate of the stated criterion: among the solutions with R ≼ I, R ≽ s I,
+    M ≼ −s I, β1, β2 ≥ s (s = ``margin``), the one of least ‖T‖_F + tr R.
+
+    The objective is strictly convex in T, so T is unique (unlike on the maximum-margin
+    problem's optimal face, where the solver's T can be arbitrarily large), and R is the
+    smallest (in trace) that certifies it.  (A sum of squares of R, T, β is not used: Clarabel
+    fails on it at n = 512.)
+
+    Parameters
+    ----------
+    F22, G2, P1, P2 : ndarray
+        The LMI's data (as reduced by :func:`reduced_blocks`).
+    gamma : float
+    margin : float
+        s > 0, a fraction of the optimal margin.
+
+    Returns
+    -------
+    (R, T, beta1, beta2) or None
+        None when the solver returns no solution.
+    """
+    import cvxpy as cp
+
+    m = F22.shape[0]
+    R, T = cp.Variable((m, m), symmetric=True), cp.Variable((m, G2.shape[0]))
+    b1, b2 = cp.Variable(nonneg=True), cp.Variable(nonneg=True)
+    M = lmi_matrix(R, T, b1, b2, F22, G2, P1, P2, gamma)
+    cons = [R << np.eye(m), R >> margin * np.eye(m), (M + M.T) / 2 << -margin * np.eye(M.shape[0]), b1 >= margin,
+            b2 >= margin]
+    prob = cp.Problem(cp.Minimize(cp.norm(T, "fro") + cp.trace(R)), cons)
+    try:
+        prob.solve(solver=cp.CLARABEL)
+    except cp.error.SolverError:
+        return None
+    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or T.value is None:
+        return None
+    return R.value, T.value, float(b1.value), float(b2.value)
+
+
+def certificate_margin(sol: dict) -> float:
+    """The margin a certificate itself has: min(λ_min(R), −λ_max(M), β1, β2) (re-checked values).
+
+    Parameters
+    ----------
+    sol : dict
+        From :func:`solve_lmi` (min_eig_R, max_eig_M, beta1, beta2).
+
+    Returns
+    -------
+    float
+    """
+    return float(min(sol["min_eig_R"], -sol["max_eig_M"], sol["beta1"], sol["beta2"]))
 
 
 def compressed(P: np.ndarray) -> np.ndarray:
@@ -274,6 +372,44 @@ def lmi_condition(sol: dict, gamma: float) -> Condition:
                      bool(sol["feasible"]), None, None, margin, detail, None, Role.LMI, Form.DECIDING, reliable)
 
 
+def solve_lmi_for_gamma(F22, G2, P1, P2, gamma) -> dict:
+    """:func:`solve_lmi` at γ, or, when the solver gives no answer there, the proof of
+    infeasibility found at a smaller γ.
+
+    Feasibility is monotone in γ: M(R, T, β1, β2) grows with γ (the only γ-term is
+    γ²(β1 + β2) I ⪰ 0), so a problem infeasible (with margin) at γ0 < γ is infeasible at γ.
+    For very large γ (1e8 on the robot) Clarabel fails outright; the LMI is then solved at
+    γ/LMI_GAMMA_STEP, γ/LMI_GAMMA_STEP², …, and the first answer that is a reliable
+    infeasibility decides γ too (``decided_at`` records γ0).  A feasible answer at γ0 says
+    nothing about γ: the solver's failure at γ is returned unchanged (unreliable).
+
+    Parameters
+    ----------
+    F22, G2, P1, P2 : ndarray
+    gamma : float
+
+    Returns
+    -------
+    dict
+        As :func:`solve_lmi`, plus ``decided_at`` (γ0) when the decision was taken at γ0 < γ.
+    """
+    sol = solve_lmi(F22, G2, P1, P2, gamma)
+    if sol.get("margin") is not None or sol.get("depth") is not None:
+        return sol
+    g0 = gamma
+    for _ in range(LMI_GAMMA_STEPS):
+        g0 /= LMI_GAMMA_STEP
+        low = solve_lmi(F22, G2, P1, P2, g0)
+        if low.get("margin") is None and low.get("depth") is None:
+            continue
+        if not low["feasible"] and lmi_condition(low, g0).reliable:
+            return {**low, "decided_at": g0,
+                    "status": f"infeasible at gamma0 = {fmt_num(g0, 3)} <= gamma (the solver failed at gamma; "
+                              f"infeasibility grows with gamma): {low['status']}"}
+        break
+    return sol
+
+
 class LipschitzLMI:
     """Z2 = R⁻¹ T from the derived LMI (Condition C of Theorem 2), for a given γ.
 
@@ -287,25 +423,47 @@ class LipschitzLMI:
         self.gamma = float(gamma)
 
     def stabilise(self, ctx: StabilisationContext) -> Stabilisation:
-        """Solve the LMI; refuse if it is infeasible (ObserverDoesNotExist naming it)."""
+        """Solve the LMI (:func:`solve_lmi_for_gamma`); :func:`refuse_uncertified` when it fails."""
         P1, P2 = ctx.extras["P1"], ctx.extras["P2"]
-        sol = solve_lmi(ctx.F22, ctx.G2, P1, P2, self.gamma)
+        sol = solve_lmi_for_gamma(ctx.F22, ctx.G2, P1, P2, self.gamma)
         cond = lmi_condition(sol, self.gamma)
-        if not cond.holds and not cond.reliable:
-            raise NumericallyUnreliable(f"the LMI {LMI_LABEL} fails, but too narrowly to decide non-existence: "
-                                        f"{cond.detail}", cond)
-        if not cond.holds:
-            raise ObserverDoesNotExist(f"no Lipschitz sliding mode functional observer: the LMI of Condition C "
-                                       f"({LMI_LABEL}, the corrected (5.20)) has no solution with margin for gamma = "
-                                       f"{fmt_num(self.gamma)}: {cond.detail}", cond)
-        if not cond.reliable:
-            raise NumericallyUnreliable(f"the LMI {LMI_LABEL} is feasible only by a margin too small to trust: "
-                                        f"{cond.detail}", cond)
+        refuse_uncertified(cond, self.gamma)
         N22 = ctx.F22 - sol["Z2"] @ ctx.G2
-        cert = {k: sol[k] for k in ("R", "T", "beta1", "beta2", "max_eig_M", "min_eig_R")}
+        cert = {k: sol[k] for k in ("R", "T", "beta1", "beta2", "max_eig_M", "min_eig_R", "criterion",
+                                    "certificate_margin")}
         return Stabilisation("LMI (5.20) derived, cvxpy + Clarabel, re-checked by eigenvalues", sol["Z2"], N22, (),
                              tuple(complex(z) for z in np.linalg.eigvals(N22)), (), str(sol["status"]),
-                             float(sol["margin"]), cert)
+                             float(sol["margin"]), cert, cond)
+
+
+def refuse_uncertified(cond: Condition, gamma: float) -> None:
+    """The outcome of the LMI decision: continue when it holds reliably, otherwise refuse.
+
+    The LMI is only *sufficient* (Theorem 2 of Chapter 5): when it fails with margin while
+    Condition A holds (the design reaches step 4 only then), no observer is certified but
+    none is shown not to exist — :class:`NotCertified` (exit 5), never "does not exist".
+    A decision too narrow to trust either way is :class:`NumericallyUnreliable` (exit 4).
+
+    Parameters
+    ----------
+    cond : Condition
+        From :func:`lmi_condition`.
+    gamma : float
+
+    Raises
+    ------
+    NotCertified
+        The LMI fails reliably.
+    NumericallyUnreliable
+        The LMI fails or holds by too small a margin.
+    """
+    if not cond.holds and not cond.reliable:
+        raise NumericallyUnreliable(f"the LMI {LMI_LABEL} fails, but too narrowly to decide either way", cond)
+    if not cond.holds:
+        raise NotCertified(f"not certified: (5.18a) and (5.18b) hold, but the LMI {LMI_LABEL} (sufficient only) has "
+                           f"no solution with margin for gamma = {fmt_num(gamma, 4)}", cond)
+    if not cond.reliable:
+        raise NumericallyUnreliable(f"the LMI {LMI_LABEL} is feasible only by a margin too small to trust", cond)
 
 
 class LipschitzSpec(UnknownInputSpec):
@@ -322,6 +480,21 @@ class LipschitzSpec(UnknownInputSpec):
     input_channels = (("y", "J"), ("u", "H"), ("f", "P"), ("sgn", "Gamma"))
     input_forms = ((("A", "B", "C", "L"), "from_matrices"),)
     scalar_keys = ("gamma",)
+    error_definition = "e = z - z^, z = L x   (5.12)"
+    observer_equations = ("omega' = N omega + J y + P f([y; z^], u) + H u + Gamma sgn(e_y), H = P B   (5.2a)",
+                          "z^ = omega + E y   (5.2b)")
+    surface_equation = "e_y = K_surface e = G y - K_surface z^; sliding surface e_y = 0   (5.3), (5.8)"
+    error_dynamics = ("[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 - Gamma1 sgn(e_y) + P_p f~, e_1' = N21 e_y + "
+                      "N22 e_1 + P_q f~, f~ = f([y; z]) - f([y; z^]), |f~| <= gamma |e|; Gamma1 = +sliding_gain I   (5.13)")
+    reaching_label = "Condition 2 of Theorem 1 (Ch. 5)"
+    legend_entries = {
+        "N": ("observer state matrix (p x p)", "(5.2a); P A - N P - J C = 0 (Theorem 1, Condition 3)"),
+        "J": ("gain on the output y", "(5.2a); J = K + N E (5.30), (5.32)"),
+        "H": ("gain on the known input u: H = P B", "(5.2a)"),
+        "E": ("feedthrough of y into the estimate (an observer matrix)", "(5.2b) z^ = omega + E y"),
+        "P": ("P = L - E C: the gain on the nonlinearity P f([y; z^], u)", "(5.2a), Theorem 1 Condition 3"),
+        "K": ("K = J - N E; NOT the sliding-surface selector (that is K_surface)", "(5.32)"),
+    }
 
     def disturbance(self, s, ops):
         """No unknown input: D = 0 (n × 0)."""
@@ -402,8 +575,10 @@ def design(system: LipschitzSystem, *, Z1=None, Z2=None, tol=None, sliding_gain=
     Raises
     ------
     ObserverDoesNotExist
-        (5.39) (solvability, (5.18a)), (5.44) (detectability, (5.18b)) or the derived LMI
-        ((5.20) corrected) fails.
+        (5.39) (solvability, (5.18a)) or (5.44) (detectability, (5.18b)) fails.
+    NotCertified
+        Both hold, but the derived LMI ((5.20) corrected, sufficient only) has no solution
+        with margin.
     InvalidSystem, NumericallyUnreliable
     """
     return core.design(SPEC, system, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1, exact=exact)
@@ -442,7 +617,8 @@ def lmi_conditions(system: LipschitzSystem, rtol=None) -> list[Condition]:
     ok, why = printed_lmi_conforms(system.p - rt, system.r)
     printed = Condition("(5.20) as printed", "LMI of Condition C as printed", False, None, None, None,
                         ("not conformable: " if not ok else "") + why, None, Role.LMI, Form.PRINTED)
-    return [printed, lmi_condition(solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], system.gamma), system.gamma)]
+    sol = solve_lmi_for_gamma(b["F22"], b["G2"], b["P1"], b["P2"], system.gamma)
+    return [printed, lmi_condition(sol, system.gamma)]
 
 
 def _blocks(system: LipschitzSystem, rtol=None) -> tuple[dict, int]:
@@ -476,7 +652,8 @@ def max_feasible_gamma(system: LipschitzSystem, *, hi: float = 1e3, rel: float =
         γ* (0 when no γ > 0 is feasible) and the number of LMI solves.
     """
     b, _ = _blocks(system)
-    feasible = lambda g: solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], g, depth=False)["feasible"]  # noqa: E731
+    feasible = lambda g: solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], g, depth=False,  # noqa: E731
+                                   certificate="max-margin")["feasible"]
     lo, solves = 0.0, 0
     if feasible(hi):
         return hi, 1
