@@ -30,9 +30,9 @@ def make(result, out_root, name: str) -> None:
                        label=f"{'a = 0 (equivalent control)' if law == 'deadbeat' else 'Gao, a = 1/2'}")
         ax[0].axhline(v["band"], color=col, ls="--", lw=0.8)
     ax[0].annotate(r"band $\Delta = \sigma + \delta$", (k[-1], laws[("deadbeat", False)]["band"]), textcoords="offset points",
-                   xytext=(-4, 4), ha="right", fontsize=7)
-    ax[0].set(xlabel=f"step k (h = {h:g} pu)", ylabel=r"$|e_y[k]|$", title=r"(a) $e_y$ reaches its band and stays")
-    ax[0].legend(fontsize=7)
+                   xytext=(-4, 4), ha="right", fontsize=style.NOTE_FS)
+    ax[0].set(xlabel=f"step k [-] (h = {h:g} pu)", ylabel=r"$|e_y[k]|$ [pu]", title=r"(a) $e_y$ reaches its band and stays")
+    ax[0].legend()
     for dec, col, lab in ((False, "C0", r"$\Gamma = [\Gamma_1; 0]$ only"), (True, "C2", r"with $-N_{21} e_y$ into $e_1$")):
         v = laws[("deadbeat", dec)]
         k = np.arange(v["run"].e1.shape[0])
@@ -40,8 +40,8 @@ def make(result, out_root, name: str) -> None:
     ub = laws[("deadbeat", False)]["bound"]
     ax[1].axhline(ub.e1, color="C0", ls="--", lw=0.8)
     ax[1].annotate(r"$g\,\Delta_\infty$ (proved limsup)", (k[-1], ub.e1), textcoords="offset points", xytext=(-4, 4),
-                   ha="right", fontsize=7)
-    ax[1].set(xlabel=f"step k (h = {h:g} pu)", ylabel=r"$|e_1[k]|$", title=r"(b) $e_1$: bounded, or $\to 0$")
-    ax[1].legend(fontsize=7)
-    fig.tight_layout()
+                   ha="right", fontsize=style.NOTE_FS)
+    ax[1].set(xlabel=f"step k [-] (h = {h:g} pu)", ylabel=r"$|e_1[k]|$ [pu]", title=r"(b) $e_1$: bounded, or $\to 0$")
+    ax[1].legend()
+    style.tight_layout(fig)
     style.save(fig, out_root, name)
