@@ -2,7 +2,9 @@
 computations that agree, and every false statement's counterexample is re-checked here, from
 the data of its witness, by code that does not go through the example that found it.
 
-One full run of the chapters and the symbolic steps is shared by the tests of this module.
+The chapters that have such errata are run once for this module (Chapters 3 and 6 and the
+symbolic steps are the session's, tests/conftest.py); a slow test checks on the whole report that
+no other chapter has any.
 """
 from __future__ import annotations
 
@@ -14,14 +16,28 @@ from replication import claims, direct
 from replication.claims.derivations import agreements
 
 
-@pytest.fixture(scope="module")
-def verdicts():
-    from replication.__main__ import run_chapters
-    from replication.parallel import default_jobs
-    from replication.report import all_verdicts
+#: the chapters that have counted false statements or data errors (the slow test checks that no other
+#: chapter has any); their verdicts are computed here once (ch3, ch6 and the symbolic steps shared)
+CHECKED = ("ch3", "ch4", "ch5", "ch6", "appb", "appc")
 
-    chapters, steps = run_chapters(None, jobs=default_jobs(), symbolic=True)
-    return {v.id: v for ver in all_verdicts(chapters, steps).values() for v in ver}
+
+@pytest.fixture(scope="module")
+def verdicts(ch3_chapter, ch6_chapter, symbolic_steps):
+    import importlib
+
+    from replication.claims.derivations import derivation_verdicts
+    from replication.examples import CHAPTERS
+
+    out = {}
+    for cid in CHECKED:
+        if cid in ("ch3", "ch6"):
+            ver = (ch3_chapter if cid == "ch3" else ch6_chapter)["verdicts"]
+        else:
+            ver = claims.evaluate(cid, importlib.import_module(CHAPTERS[cid]).run().recomputed)
+        out.update({v.id: v for v in ver})
+    for ver in derivation_verdicts([st.as_dict() for st in symbolic_steps]).values():
+        out.update({v.id: v for v in ver})
+    return out
 
 
 def _counted(verdicts, kind):
@@ -56,6 +72,19 @@ def test_every_false_statement_has_its_counterexample_rechecked(verdicts):
         check(v.witness)
         done.append(v.id)
     assert set(done) == set(RECHECKS), sorted(set(RECHECKS) ^ set(done))
+
+
+@pytest.mark.slow
+def test_no_other_chapter_has_a_false_statement_or_data_error():
+    """The whole report (every chapter, run as ``replicate`` runs them): its counted false statements and
+    data errors all belong to the chapters the tests above check."""
+    from replication.__main__ import run_chapters
+    from replication.report import all_verdicts
+
+    chapters, steps = run_chapters(None, symbolic=True)
+    found = {cid for cid, ver in all_verdicts(chapters, steps).items() for v in ver
+             if v.counted and v.verdict == claims.ERRATUM and v.erratum_kind in ("false statement", "data error")}
+    assert found <= set(CHECKED), sorted(found - set(CHECKED))
 
 
 # ---------------------------------------------------------------- the re-checks
