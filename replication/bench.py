@@ -85,8 +85,10 @@ def design_scaling() -> str:
     return "\n".join(lines)
 
 
-#: sizes n and functional counts p of the CLI design-path table (issue 18, item 3)
+#: sizes n of the CLI design-path table (issue 18, item 3); p = 3 and p = n/4 at each
 CLI_SIZES = (256, 512)
+#: further (kind, n, p) rows: the issue's own case (a planted neutral system, n = 256, p = 65)
+CLI_EXTRA = (("neutral", 256, 65),)
 
 
 def _cli_planted(kind: str, n: int, p: int):
@@ -100,75 +102,134 @@ def _cli_planted(kind: str, n: int, p: int):
     return getattr(planted, kind.replace("-", "_"))(rng, n, r, p, rt)
 
 
-#: a CLI run of the table is stopped after this long (the Lipschitz LMI with p = n/4 is a large
-#: semidefinite program: Clarabel alone takes ~100 s at n = 128, p = 32)
-CLI_TIMEOUT = 300.0
+#: CLI runs a row (the best is shown; the start-up is the best of twice as many): CPU time too
+#: varies by tenths of a second between runs when other processes share the machine
+CLI_REPEAT = 3
+#: a CLI run of the table is stopped after this long (a refusal to wait is a row of the table:
+#: the Lipschitz LMI with p = n/4 is a semidefinite program with a cone of order 3(p - r~))
+CLI_TIMEOUT = 120.0
 
 
-def _cli_seconds(kind: str, path: str, repeat: int = 1) -> tuple[float, object]:
-    """Best wall time of ``python -m replication design KIND --system path`` (stdout discarded)
-    and its exit status ("timeout" when stopped after CLI_TIMEOUT)."""
+def _cli_run(args: list, repeat: int = 1, out=None) -> tuple[float, float, object]:
+    """Best wall time and best CPU time (user + sys of the child process) of
+    ``python -m replication ARGS`` (stdout to the file ``out``, else discarded), and its exit
+    status ("timeout" when stopped after CLI_TIMEOUT). CPU time is what a loaded machine does
+    not inflate."""
+    import os
+    import resource
     import subprocess
 
-    best, rc = float("inf"), None
+    wall, cpu, rc = float("inf"), float("inf"), None
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         try:
-            rc = subprocess.run([sys.executable, "-m", "replication", "design", kind, "--system", path],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=CLI_TIMEOUT).returncode
+            with open(out or os.devnull, "w") as sink:
+                rc = subprocess.run([sys.executable, "-m", "replication", *args], stdout=sink,
+                                    stderr=subprocess.DEVNULL, timeout=CLI_TIMEOUT).returncode
         except subprocess.TimeoutExpired:
-            return float("inf"), "timeout"
-        best = min(best, time.perf_counter() - t0)
-    return best, rc
+            return float("inf"), float("inf"), "timeout"
+        wall = min(wall, time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = min(cpu, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
+    return wall, cpu, rc
 
 
-def cli_design_scaling() -> str:
-    """The design through the CLI (reading the JSON, deciding, designing, verifying, the reaching
-    region, writing the JSON) against three thin SVDs of Σ, at n = 256 and 512 with p = 3 and
-    p = n/4, every kind; and the CLI's start-up."""
+def _svd_seconds(S, repeat: int) -> tuple[float, float]:
+    """Best wall and best CPU time of three thin SVDs of S in this process."""
+    wall, cpu = float("inf"), float("inf")
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        for _ in range(3):
+            np.linalg.svd(S, full_matrices=False)
+        wall, cpu = min(wall, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    return wall, cpu
+
+
+def _write_system(pl, path: str) -> str:
+    """The planted system as the JSON file a user gives ``design`` (the thesis' letters)."""
     import json
-    import tempfile
 
     from . import campaign
 
+    data = campaign.system_data(pl.system)
+    data.pop("class")
+    with open(path, "w") as fh:
+        json.dump(data, fh)
+    return path
+
+
+def _cli_row(kind: str, spec, n: int, p: int, tmp: str, startup: tuple) -> str:
+    """One row of the CLI table: the design of a planted (kind, n, p) through the CLI."""
+    import os
+
+    from .design_cli import load_system
+
+    pl = _cli_planted(kind, n, p)
+    path, answer = _write_system(pl, f"{tmp}/{kind}-{n}-{p}.json"), f"{tmp}/answer.json"
+    S = np.asarray(spec.skeleton(pl.system, pl.system.L, FloatOps()).Sigma)
+    svd_wall, svd_cpu = _svd_seconds(S, 2)
+    c0 = time.process_time()
+    load_system(kind, path)
+    read = time.process_time() - c0
+    wall, cpu, rc = _cli_run(["design", kind, "--system", path], repeat=CLI_REPEAT, out=answer)
+    head = (f"| {kind} | {n} | {p} | {S.shape[0]}×{S.shape[1]} | {os.path.getsize(path) / 1e6:.1f} | "
+            f"{os.path.getsize(answer) / 1e6:.1f} | {read:.2f} |")
+    if rc == "timeout":
+        return head + f" > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {(CLI_TIMEOUT - startup[0]) / svd_wall:.0f} (wall) | timeout |"
+    beyond = cpu - startup[1]
+    return (head + f" {wall:.2f} | {cpu:.2f} | {beyond:.2f} | {svd_cpu:.2f} | {beyond / svd_cpu:.2f} | {rc} |")
+
+
+def cli_design_scaling(kinds=None) -> str:
+    """The design through the CLI (reading the JSON, deciding, designing, verifying, the reaching
+    region, writing the JSON) against three thin SVDs of Σ, at n = 256 and 512 with p = 3 and
+    p = n/4, every kind; and the CLI's start-up."""
+    import os
+    import tempfile
+
+    kinds = kinds or tuple(SPECS)
     lines = ["## The design through the command line", "",
              "`python -m replication design KIND --system FILE.json` as a user runs it (a fresh process, the system "
-             "file written as JSON, the answer written as JSON to /dev/null), on planted systems (r = n/2, r~ = 1, "
-             "0 for darouach; lipschitz with gamma = 1e-3). *Beyond start-up* is its wall time minus that of the same "
-             "command on a planted system of the same kind with n = 8, p = 3 (best of 3: interpreter, imports of the "
-             "kind's path); reference: three `numpy.linalg.svd(Sigma, full_matrices=False)` of the same Σ in "
-             "process. One run each.", "",
-             "| kind | n | p | Σ | file [MB] | CLI [s] | beyond start-up [s] | 3 SVDs of Σ [s] | ratio | exit |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "file written as JSON by the benchmark, the answer's JSON written to a file), on planted systems "
+             "(r = n/2, r~ = 1, 0 for darouach; lipschitz with gamma = 1e-3). Times are CPU seconds (user + sys of the "
+             "process), which other load on the machine does not inflate; wall time is shown beside. *Start-up* is "
+             "the CPU time of the same command on a planted system of the same kind with n = 8, p = 3 "
+             f"(best of {2 * CLI_REPEAT}: "
+             "interpreter, imports of the kind's path, a design that costs milliseconds); *beyond start-up* is the "
+             "row's CPU time minus that. Reference: three `numpy.linalg.svd(Sigma, full_matrices=False)` of the same "
+             "Σ in this process (best of 2, CPU); *ratio* = CPU beyond start-up / that. Each row's CLI time is the "
+             f"best of {CLI_REPEAT} runs; "
+             "single-threaded BLAS. *read* is the CPU time of reading and checking the system file alone "
+             "(`design_cli.load_system` in this process): with the answer's JSON, a floor of the CLI path that "
+             "grows with the data (n² numbers) while the SVDs of an n × n Σ cost little more.", "",
+             "| kind | n | p | Σ | file [MB] | answer [MB] | read [s] | wall [s] | CPU [s] | CPU beyond start-up [s] "
+             "| 3 SVDs of Σ, CPU [s] | ratio | exit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    startup, load0 = {}, os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
-        def write(pl, name):
-            data = campaign.system_data(pl.system)
-            data.pop("class")
-            path = f"{tmp}/{name}.json"
-            with open(path, "w") as fh:
-                json.dump(data, fh)
-            return path
-        startup = {}
-        for kind, spec in SPECS.items():
-            startup[kind], _ = _cli_seconds(kind, write(_cli_planted(kind, 8, 3), f"{kind}-small"), repeat=3)
-            for n in CLI_SIZES:
-                for p in (3, n // 4):
-                    pl = _cli_planted(kind, n, p)
-                    path = write(pl, f"{kind}-{n}-{p}")
-                    S = np.asarray(spec.skeleton(pl.system, pl.system.L, FloatOps()).Sigma)
-                    t_svd = _best_of(lambda: [np.linalg.svd(S, full_matrices=False) for _ in range(3)], 1)
-                    t_cli, rc = _cli_seconds(kind, path)
-                    beyond = t_cli - startup[kind]
-                    mb = __import__("os").path.getsize(path) / 1e6
-                    shown = (f"{t_cli:.2f} | {beyond:.2f}" if rc != "timeout" else
-                             f"> {CLI_TIMEOUT:g} | > {CLI_TIMEOUT - startup[kind]:.0f}")
-                    ratio = f"{beyond / t_svd:.2f}" if rc != "timeout" else f"> {(CLI_TIMEOUT - startup[kind]) / t_svd:.0f}"
-                    lines.append(f"| {kind} | {n} | {p} | {S.shape[0]}×{S.shape[1]} | {mb:.1f} | {shown} | {t_svd:.2f} | "
-                                 f"{ratio} | {rc} |")
-    lines += ["", "Start-up (the same command on n = 8, p = 3, best of 3): " +
-              ", ".join(f"{k} {v:.2f} s" for k, v in startup.items()) + ". Target (issue 18, items 3 and 4): "
-              "beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s (sympy, cvxpy, scipy.signal are "
-              "imported only when used: cvxpy for lipschitz, scipy.signal when poles are placed).", ""]
+        bare = _cli_run(["design", "--help"], repeat=2 * CLI_REPEAT)
+        for kind in kinds:
+            spec = SPECS[kind]
+            small = _write_system(_cli_planted(kind, 8, 3), f"{tmp}/{kind}-small.json")
+            startup[kind] = _cli_run(["design", kind, "--system", small], repeat=2 * CLI_REPEAT)
+            rows = [(n, p) for n in CLI_SIZES for p in (3, n // 4)] + [(n, p) for k, n, p in CLI_EXTRA if k == kind]
+            for n, p in rows:
+                lines.append(_cli_row(kind, spec, n, p, tmp, startup[kind]))
+    lines += ["", f"Start-up, CPU (wall) [s]: `design --help` {bare[1]:.2f} ({bare[0]:.2f}); the n = 8 design: " +
+              ", ".join(f"{k} {v[1]:.2f} ({v[0]:.2f})" for k, v in startup.items()) + ". Target (issue 18, items 3 "
+              "and 4): beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s (sympy, cvxpy, scipy.signal "
+              "are imported only when used: cvxpy for lipschitz, scipy.signal when poles are placed; importing "
+              "scipy.signal for `place_poles` alone costs about 1 s of CPU here, which is most of the start-up of the "
+              "kinds that place poles at n = 8).", "",
+              f"A row that exceeds {CLI_TIMEOUT:g} s is stopped. Lipschitz with p = n/4 is the Condition C LMI, "
+              "already in its smallest equivalent form (`lipschitz.reduced_blocks`): a semidefinite program in R "
+              "((p - r~) × (p - r~)), T (p - r~ columns by rank [G2 P2]) and β1, β2, whose matrix has order "
+              "2(p - r~) + rank [G2 P2], solved twice (the maximum margin, then the least-norm certificate); its "
+              "interior-point steps, not the CLI path, are the cost there.", "",
+              f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} on {os.cpu_count()} cores; 1-minute load "
+              f"average {load0[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end (other sessions share the "
+              "machine: the wall times are inflated by it, the CPU times much less).", ""]
     return "\n".join(lines)
 
 
@@ -202,7 +263,50 @@ def _optional_section(module: str) -> str | None:
     return mod.markdown() if hasattr(mod, "markdown") else None
 
 
-def main() -> int:
+#: sections `make bench` can also regenerate alone (``python -m replication.bench --only NAME``),
+#: replacing that section of the existing BENCH.md and keeping the others as they are
+SECTIONS = {"cli": ("## The design through the command line", cli_design_scaling)}
+
+
+def replace_section(text: str, heading: str, section: str) -> str:
+    """``text`` with the section under ``heading`` (up to the next heading of the same level)
+    replaced by ``section``, or ``section`` appended when there is none.
+
+    Parameters
+    ----------
+    text : str
+        The Markdown document (BENCH.md).
+    heading : str
+        The section's heading line, e.g. "## The design through the command line".
+    section : str
+        The new section, its heading included.
+
+    Returns
+    -------
+    str
+    """
+    lines = text.split("\n")
+    if heading not in lines:
+        return text.rstrip("\n") + "\n\n" + section
+    start = lines.index(heading)
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")), len(lines))
+    return "\n".join(lines[:start] + section.rstrip("\n").split("\n") + [""] + lines[end:])
+
+
+def main(argv=None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m replication.bench", description="write BENCH.md")
+    parser.add_argument("--only", choices=sorted(SECTIONS), help="regenerate only this section of BENCH.md")
+    args = parser.parse_args(argv)
+    if args.only:
+        from pathlib import Path
+
+        heading, build = SECTIONS[args.only]
+        section = build()
+        write_text("BENCH.md", replace_section(Path("BENCH.md").read_text(), heading, section))
+        print(section)
+        return 0
     from .simulate import bench as integrator
 
     parts = ["# Benchmarks", "",

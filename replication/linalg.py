@@ -114,7 +114,7 @@ def as_float_matrix(M, name: str = "matrix") -> np.ndarray:
     return a
 
 
-def rank_decision(M, rtol: float | None = None) -> RankDecision:
+def rank_decision(M, rtol: float | None = None, *, shape: tuple[int, int] | None = None) -> RankDecision:
     """Numerical rank by SVD with the documented tolerance (module docstring).
 
     Parameters
@@ -123,13 +123,17 @@ def rank_decision(M, rtol: float | None = None) -> RankDecision:
         Real or complex.
     rtol : float, optional
         Relative tolerance (default ``RANK_RTOL``).
+    shape : tuple of int, optional
+        The shape of the matrix M stands for, when M is an orthogonal compression of it with
+        the same singular values (:func:`_row_compressed`): the tolerance and the reported
+        shape are those of the original.
 
     Returns
     -------
     RankDecision
     """
     a = np.asarray(M, dtype=complex if np.iscomplexobj(M) else float)
-    m, n = a.shape
+    m, n = a.shape if shape is None else shape
     if a.size == 0:
         return RankDecision(0, (m, n), 0.0, float("nan"), float("nan"))
     s = np.linalg.svd(a, compute_uv=False)
@@ -447,8 +451,9 @@ def region_detectability(F, G, rtol: float | None = None, *, unstable=closed_rhp
     crhp = unstable(eigs, scale)
     close = [z for z in near(eigs, scale) if z not in crhp]
     checks, bad, fragile = [], [], []
+    Gc, shape = _row_compressed(G), (k + G.shape[0], k)
     for lam in crhp + close:
-        d = rank_decision(np.vstack([lam * np.eye(k) - F, G.astype(complex)]), rtol)
+        d = rank_decision(np.vstack([lam * np.eye(k) - F, Gc.astype(complex)]), rtol, shape=shape)
         if lam in crhp:
             checks.append(d)
             if d.rank < k:
@@ -456,6 +461,18 @@ def region_detectability(F, G, rtol: float | None = None, *, unstable=closed_rhp
         if d.rank < k and near([lam], scale):
             fragile.append(lam)
     return DetectabilityDecision(not bad, tuple(crhp), tuple(bad), tuple(checks), tuple(fragile))
+
+
+def _row_compressed(G: np.ndarray) -> np.ndarray:
+    """R of the thin QR G = Q R when G has more rows than columns, else G itself.
+
+    [λI − F; G] = diag(I, Q) [λI − F; R] with diag(I, Q) of orthonormal columns, so both have
+    the same singular values: the PBH test at each of many eigenvalues then decomposes a
+    matrix of 2k rows instead of k + m (m = the rows of Σ, up to 6n for Chapter 3).
+    """
+    if G.shape[0] <= G.shape[1]:
+        return G
+    return np.linalg.qr(G, mode="r")
 
 
 def observability_split(F, G, rtol: float | None = None):

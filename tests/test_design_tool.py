@@ -276,6 +276,65 @@ def test_the_published_uio_example_is_designed_and_checked_with_the_users_data(t
     assert rc == 1 and json.loads(out)["thesis_condition"] == "(4.45)", err
 
 
+def _observer_residuals(sysj: dict, obs: dict) -> list:
+    """The observer equations of (2.44)-(2.45) / (4.4)-(4.5) recomputed here from the user's own
+    matrices: with P = L - E C, e = z - ẑ obeys e' = N e + (P A - N P - J C) x + (P B - H) u
+    - P D d, so each of these must vanish (and N the returned P)."""
+    A, B, C, L = (np.array(sysj[k], dtype=float) for k in "ABCL")
+    M = {k: np.array(v, dtype=float) for k, v in obs.items()}
+    P = L - M["E"] @ C
+    out = [P - M["P"], P @ A - M["N"] @ P - M["J"] @ C, M["H"] - P @ B]
+    if "D" in sysj:
+        out.append(P @ np.array(sysj["D"], dtype=float))
+    return [float(np.max(np.abs(R))) for R in out]
+
+
+#: Example 1 of Darouach & Fernando, "On the existence and design of functional observers", IEEE
+#: TAC 65(6), 2020 (data as in the public reimplementation of the example): z = x1 + x2 of a
+#: system with an unstabilisable mode, a first-order functional observer with its pole at -3
+DAROUACH_FERNANDO = {"A": [[-2, 1, 0], [1, -3, 1], [0, 0, -1]], "B": [[0], [0], [1]], "C": [[1, 0, 0], [0, 1, 0]],
+                     "L": [[1, 1, 0]], "poles": [-3]}
+
+
+def test_the_published_first_order_functional_observer_is_designed(tmp_path):
+    """Published: Darouach's conditions hold and an observer of order p = 1 exists with N = -3.
+    Ours: designed, N = [-3], and the equations (2.44)-(2.45) hold with the user's matrices."""
+    rc, out, err = cli(tmp_path, "design", "darouach", system=DAROUACH_FERNANDO)
+    assert rc == 0, err
+    res = json.loads(out)
+    assert res["n22_size"] == 1 and np.allclose(res["observer"]["N"], [[-3]], atol=1e-12)
+    assert not any("surface" in eq for eq in res["equations"])  # §2.2.3 has no sliding part
+    assert max(_observer_residuals(DAROUACH_FERNANDO, res["observer"])) < 1e-12
+    rc, out, err = cli(tmp_path, "conditions", "darouach", system=DAROUACH_FERNANDO)
+    res = json.loads(out)
+    assert rc == 0 and res["observer_exists"] is True and res["all_hold"] is True, err
+
+
+#: Edwards & Spurgeon, Sliding Mode Control: Theory and Applications (1998), §6.2.2 (data as in the
+#: public reimplementation of the example): Utkin's sliding mode observer of the whole state of
+#: x' = A x + B u, y = x1 + x2, in the coordinates T_c = [-1 1; 1 1] with the gain L = -1
+EDWARDS_UTKIN = {"A": [[0, 1], [-2, 0]], "B": [[0], [1]], "C": [[1, 1]], "D": [[0], [0]], "L": [[1, 0], [0, 1]]}
+
+
+def test_the_published_utkin_observer_is_designed_with_the_published_sliding_motion(tmp_path):
+    """Published: the reduced-order motion on the sliding surface is e_1' = (A11 + L A21) e_1 in
+    the coordinates T_c A T_c^-1, with L = -1. Ours (z = x, no poles given): designed, N22 has
+    that eigenvalue (here the default spectrum happens to be it), the surface is the output
+    error (K_surface L = G C), and (4.4)-(4.5) hold with the user's matrices."""
+    rc, out, err = cli(tmp_path, "design", "unknown-input", system=EDWARDS_UTKIN)
+    assert rc == 0, err
+    res = json.loads(out)
+    Tc = np.array([[-1.0, 1.0], [1.0, 1.0]])
+    At = Tc @ np.array(EDWARDS_UTKIN["A"], dtype=float) @ np.linalg.inv(Tc)
+    published = At[0, 0] + (-1.0) * At[1, 0]
+    assert published == pytest.approx(-1.0)
+    eig = np.array(res["n22_eigenvalues"], dtype=float)
+    assert eig.shape == (1, 2) and eig[0] == pytest.approx([published, 0.0], abs=1e-12)
+    obs = {k: np.array(v, dtype=float) for k, v in res["observer"].items()}
+    assert np.allclose(obs["K_surface"] @ np.eye(2), obs["G"] @ np.array(EDWARDS_UTKIN["C"], dtype=float), atol=1e-12)
+    assert max(_observer_residuals(EDWARDS_UTKIN, res["observer"])) < 1e-12
+
+
 def test_redundant_unknown_inputs_of_the_6_1_form_are_compressed(tmp_path):
     """q = 2 > r = 1 breaks the assumption r >= q of (6.1), but [D; W] has rank 1: d enters
     only through d1 + d2, and z = omega2 does not ask for the rest."""

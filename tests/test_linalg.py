@@ -265,3 +265,30 @@ def test_a_pencil_that_vanishes_entirely_at_a_candidate_loses_rank_there(c, hold
     for n in (1, 2, 3):
         d = linalg.crhp_pencil_rank(np.eye(n), c * np.eye(n), n)
         assert d.holds == holds and len(d.drops) == (0 if holds else n)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_pbh_on_the_row_compressed_output_block_is_the_pbh_on_the_original(seed):
+    """detectability decides [sI - F; G] through the R of G = Q R (same singular values): its
+    ranks, reported shapes, kept and dropped singular values are those of the original matrix,
+    with an unobservable unstable mode planted in half of the cases."""
+    rng = np.random.default_rng(seed)
+    k, m = 6, 40
+    F = rng.standard_normal((k, k))
+    G = rng.standard_normal((m, 3)) @ rng.standard_normal((3, k))
+    if seed % 2:  # F v = 1.5 v with G v = 0: an unstable mode no output sees
+        T = rng.standard_normal((k, k))
+        J = np.triu(rng.standard_normal((k, k)))
+        J[0, 0] = 1.5
+        F = T @ J @ np.linalg.inv(T)
+        v = T[:, 0]
+        G = G @ (np.eye(k) - np.outer(v, v) / (v @ v))
+    dec = linalg.detectability(F, G)
+    assert len(dec.checks) == len(dec.closed_rhp_eigenvalues)
+    for lam, d in zip(dec.closed_rhp_eigenvalues, dec.checks):
+        full = linalg.rank_decision(np.vstack([lam * np.eye(k) - F, G.astype(complex)]))
+        assert (d.rank, d.shape, d.tol > 0) == (full.rank, full.shape, full.tol > 0)
+        assert d.sigma_kept == pytest.approx(full.sigma_kept, rel=1e-10)
+        if full.rank < k:
+            assert d.sigma_dropped == pytest.approx(full.sigma_dropped, rel=1e-6, abs=1e-13 * np.linalg.norm(F, 2))
+    assert dec.detectable is not bool(seed % 2)

@@ -47,6 +47,7 @@ class DarouachSpec(UnknownInputSpec):
     error_sign = +1  # e_z = z^ - L x (2.23); there is no sliding part, so only the definition shown depends on it
     error_definition = "e = z^ - z, z = L x   (2.23)"
     observer_equations = ("w' = N w + J y + H u   (2.44)", "z^ = w + E y   (2.45)")
+    surface_equation = ""  # no sliding part (r~ = 0): not the Chapter 4 surface this spec inherits
     error_dynamics = "e' = N e with N Hurwitz (no sliding part: r~ = 0)   (2.20), (2.25)"
     legend_entries = {
         "N": ("observer state matrix (p x p), Hurwitz", "(2.44); N = F - Z G (2.40)"),
