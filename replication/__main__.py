@@ -4,7 +4,7 @@ command's --help describe it):
     python -m replication replicate [--only ch3,ch6] [--stage all|figures|report] [--out DIR] [--jobs N]
     python -m replication design KIND --system FILE.json [--exact] [--format json|text] [--printed-forms]
     python -m replication conditions KIND --system FILE.json [--exact] [--format json|text]
-    python -m replication claims [--chapter chN] [--format table|json]
+    python -m replication claims [--chapter chN] [--format table|json] [--no-cache]
 
 Exit status: 0 success / designed; 1 the observer does not exist (JSON still printed);
 2 invalid input (one line on stderr naming the problem); 3 internal error (a bug: please
@@ -198,20 +198,31 @@ def cmd_replicate(args) -> int:
 
         write_text(out_root / "REPORT.md", report.render(chapters, steps, campaign=load_campaign(out_root)))
         progress("report: REPORT.md written", time.perf_counter() - t0)
+        _store_claims(_claims_cache_key(), _complete_rows(chapters, steps), whole_run=args.only is None)
     progress(f"replicate: done ({jobs} worker process{'es' if jobs > 1 else ''})", time.perf_counter() - t_all)
     return 0
 
 
 def cmd_claims(args) -> int:
+    from .examples import CHAPTERS
     from .parallel import default_jobs
 
     wanted = [c.strip() for c in args.chapter.split(",") if c.strip()] if args.chapter else None
-    # only the chapters asked for (and those a derived one needs) and their derivation steps are
-    # computed; the progress lines on stderr say what has finished
-    chapters, steps = run_chapters(args.chapter, _progress, jobs=default_jobs(), symbolic=wanted or True)
-    rows = claims_rows(chapters, steps, wanted)
+    if wanted:
+        _chapters(args.chapter)  # an unknown chapter is refused before the cache is asked
+    order = [c for c in CHAPTERS if c in wanted] if wanted else None  # the order claims_rows gives
+    key = None if args.no_cache else _claims_cache_key()
+    rows = None if key is None else _cached_rows(key, order)
+    if rows is None:
+        # only the chapters asked for (and those a derived one needs) and their derivation steps are
+        # computed; the progress lines on stderr say what has finished
+        chapters, steps = run_chapters(args.chapter, _progress, jobs=default_jobs(), symbolic=wanted or True)
+        by_chapter = claims_rows_by_chapter(chapters, steps, wanted)
+        rows = [r for part in by_chapter.values() for r in part]
+        if key is not None:
+            _store_claims(key, by_chapter, whole_run=not wanted)
     if args.format == "json":
-        print(json.dumps(to_json(rows), indent=1, ensure_ascii=False, allow_nan=False))
+        print(json.dumps(rows, indent=1, ensure_ascii=False, allow_nan=False))
     else:
         w = max(len(r["id"]) for r in rows) if rows else 10
         for r in rows:
@@ -222,15 +233,74 @@ def cmd_claims(args) -> int:
     return 0
 
 
+def _claims_cache_key() -> str:
+    from .claims_cache import cache_key
+
+    t0 = time.perf_counter()
+    key = cache_key()
+    _progress(f"claims cache: key {_shown(key)} (package files, installed versions)", time.perf_counter() - t0)
+    return key
+
+
+def _shown(key: str) -> str:
+    from .claims_cache import KEY_SHOWN
+
+    return key[:KEY_SHOWN]
+
+
+def _cached_rows(key, order):
+    from .claims_cache import cache_dir, load_rows
+
+    t0 = time.perf_counter()
+    rows = load_rows(key, order)
+    what = ", ".join(order) if order else "every chapter"
+    if rows is None:
+        _progress(f"claims cache: miss for {what} (key {_shown(key)}): computing", time.perf_counter() - t0)
+    else:
+        _progress(f"claims cache: {len(rows)} rows of {what} read from {cache_dir()} (key {_shown(key)}; "
+                  "--no-cache recomputes)", time.perf_counter() - t0)
+    return rows
+
+
+def _store_claims(key, by_chapter, whole_run) -> None:
+    """Store the rows; a cache that cannot be written is said on stderr and does not fail the command."""
+    from .claims_cache import cache_dir, store_rows
+
+    t0 = time.perf_counter()
+    try:
+        store_rows(key, by_chapter, whole_run=whole_run)
+    except OSError as exc:
+        _progress(f"claims cache: not written to {cache_dir()} ({_one_line(exc)})", time.perf_counter() - t0)
+        return
+    _progress(f"claims cache: {len(by_chapter)} chapter(s) stored (key {_shown(key)})", time.perf_counter() - t0)
+
+
+def _complete_rows(chapters, steps) -> dict[str, list[dict]]:
+    """The rows of replicate's run that ``claims`` would print for their chapter: every derivation step
+    was computed, so a chapter whose example ran is complete, and so is one with only derivation steps
+    (Appendix A); the derivation rows of a chapter left out by --only are not."""
+    from .examples import CHAPTERS
+
+    ran = {ch["result"].chapter for ch in chapters}
+    return {cid: rows for cid, rows in claims_rows_by_chapter(chapters, steps).items()
+            if cid in ran or cid not in CHAPTERS}
+
+
 def claims_rows(chapters, steps, wanted=None) -> list[dict]:
-    """The rows ``claims`` prints: for each chapter in ``wanted`` (default: all run) the claims the
-    report counts — its own, then its derivation steps (Appendix A has only derivation steps)."""
+    """The rows ``claims`` prints (JSON-ready): for each chapter in ``wanted`` (default: all run) the
+    claims the report counts — its own, then its derivation steps (Appendix A has only derivation steps)."""
+    return [r for part in claims_rows_by_chapter(chapters, steps, wanted).values() for r in part]
+
+
+def claims_rows_by_chapter(chapters, steps, wanted=None) -> dict[str, list[dict]]:
+    """:func:`claims_rows` grouped by chapter id, in the order printed (what the ``claims`` cache
+    stores, one entry a chapter)."""
     from .report import all_verdicts
 
     if wanted:  # the chapters a derived one needs were run, but only those asked for are listed
         chapters = [ch for ch in chapters if ch["result"].chapter in wanted]
-    by_chapter = {cid: ver for cid, ver in all_verdicts(chapters, steps).items() if not wanted or cid in wanted}
-    return [v.as_dict() for ver in by_chapter.values() for v in ver]
+    return {cid: to_json([v.as_dict() for v in ver]) for cid, ver in all_verdicts(chapters, steps).items()
+            if not wanted or cid in wanted}
 
 
 # ------------------------------------------------------------------ parser
@@ -287,6 +357,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--chapter", help="comma-separated chapters, e.g. ch4 (default: all)")
     c.add_argument("--format", choices=("table", "json"), default="table",
                    help="table (default): one line a claim; json: every field")
+    c.add_argument("--no-cache", action="store_true",
+                   help="recompute even if the claims cache holds rows for this package and environment (the "
+                        "cache is keyed on a hash of the package files and installed versions, so it is never "
+                        "stale; replicate and claims write it)")
     return p
 
 

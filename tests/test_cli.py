@@ -147,16 +147,8 @@ CLAIM_KEYS = {"id", "where", "printed", "recomputed", "verdict", "note", "kind",
               "counted"}
 
 
-def test_claims_json_through_the_cli():
-    """``claims --chapter ch2_comparison`` (a short chapter with no derivation steps) end to end in
-    this process: JSON rows with every key, the table format, progress lines on stderr."""
-    p = run("claims", "--chapter", "ch2_comparison", "--format", "json")
-    assert p.returncode == 0, p.stderr
-    rows = json.loads(p.stdout)
-    assert rows and all(set(r) == CLAIM_KEYS for r in rows) and all(r["id"].startswith("ch2_comparison.") for r in rows)
-    assert "ch2_comparison: run" in p.stderr
-    t = run("claims", "--chapter", "ch2_comparison")
-    assert t.returncode == 0 and all(r["id"] in t.stdout for r in rows)
+# claims --chapter ch2_comparison end to end in this process (JSON keys, the table, the progress lines,
+# the cache): tests/test_claims_cache.py
 
 
 def test_claims_json_for_ch3(ch3_chapter, symbolic_steps):
