@@ -85,25 +85,35 @@ def solve_sign_inclusion(a, B) -> np.ndarray:
     """
     a = np.asarray(a, dtype=float)
     k = a.size
-    tol = SIGN_INTERIOR * max(1.0, np.max(np.abs(a)) if k else 1.0)
-    if k == 1:
+    if k == 1:  # the scalar case without array overhead (it is most of the steps)
         b = B[0, 0]
         if b < 0 and abs(a[0]) <= -b:
             return np.array([-a[0] / b])
-        return np.array([np.sign(a[0]) or 1.0]) if b <= 0 else _enumerate(a, B, tol)
-    return _enumerate(a, B, tol)
+        if b <= 0:
+            return np.array([np.sign(a[0]) or 1.0])
+    return _enumerate(a, B, SIGN_INTERIOR * max(1.0, np.max(np.abs(a)) if k else 1.0))
+
+
+def _patterns(k: int) -> tuple:
+    """The 3^k sign patterns in enumeration order, each with its free and fixed index arrays."""
+    if k not in _PATTERNS:
+        _PATTERNS[k] = tuple((pattern, np.array([i for i in range(k) if pattern[i] == 0], dtype=np.intp),
+                              np.array([i for i in range(k) if pattern[i] != 0], dtype=np.intp))
+                             for pattern in itertools.product((0, 1, -1), repeat=k))
+    return _PATTERNS[k]
+
+
+_PATTERNS: dict = {}
 
 
 def _enumerate(a, B, tol):
-    k = a.size
-    for pattern in itertools.product((0, 1, -1), repeat=k):
-        free = [i for i in range(k) if pattern[i] == 0]
-        fixed = [i for i in range(k) if pattern[i] != 0]
+    for pattern, free, fixed in _patterns(a.size):
         sig = np.array(pattern, dtype=float)
-        if free:
-            rhs = -(a[free] + B[np.ix_(free, fixed)] @ sig[fixed]) if fixed else -a[free]
+        if free.size:
+            # B[free[:, None], fixed] is B[np.ix_(free, fixed)]: the same entries, without building index grids
+            rhs = -(a[free] + B[free[:, None], fixed] @ sig[fixed]) if fixed.size else -a[free]
             try:
-                sig[free] = np.linalg.solve(B[np.ix_(free, free)], rhs)
+                sig[free] = np.linalg.solve(B[free[:, None], free], rhs)
             except np.linalg.LinAlgError:
                 continue
             if np.any(np.abs(sig[free]) > 1 + SIGN_INTERIOR):
@@ -125,9 +135,9 @@ def hold_off_surfaces(a, B, on, sign_off) -> np.ndarray:
     on = np.asarray(on, dtype=bool)
     sig = np.where(on, 0.0, sign_off).astype(float)
     if on.any():
-        idx, off = np.flatnonzero(on), np.flatnonzero(~on)
-        rhs = a[idx] + B[np.ix_(idx, off)] @ sig[off]
-        sig[idx] = solve_sign_inclusion(rhs, B[np.ix_(idx, idx)])
+        idx, off = on.nonzero()[0], (~on).nonzero()[0]
+        rhs = a[idx] + B[idx[:, None], off] @ sig[off]  # B[np.ix_(idx, off)], as in _enumerate
+        sig[idx] = solve_sign_inclusion(rhs, B[idx[:, None], idx])
     return sig
 
 
