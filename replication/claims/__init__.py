@@ -48,6 +48,7 @@ print, recomputed for the reader).
 """
 from __future__ import annotations
 
+import functools
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -180,9 +181,14 @@ def load(chapter: str) -> list[PrintedClaim]:
     ValueError
         Duplicate ids in the file.
     """
-    with open(_DIR / f"{chapter}.toml", "rb") as fh:
-        data = tomllib.load(fh)
-    out = [PrintedClaim(**c) for c in data["claim"]]
+    return list(_parse_claims(chapter, (_DIR / f"{chapter}.toml").read_bytes()))
+
+
+@functools.lru_cache(maxsize=64)
+def _parse_claims(chapter: str, text: bytes) -> tuple[PrintedClaim, ...]:
+    """The claims of one claims file's contents, parsed once per process (keyed on the bytes, so an
+    edited file is parsed again; Chapter 4's run reads its file some 300 times)."""
+    out = tuple(PrintedClaim(**c) for c in tomllib.loads(text.decode("utf-8"))["claim"])
     ids = [c.id for c in out]
     if len(set(ids)) != len(ids):
         raise ValueError(f"duplicate claim ids in {chapter}.toml")
