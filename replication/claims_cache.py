@@ -90,7 +90,14 @@ def cache_key(roots=None) -> str:
 
 
 def cache_dir() -> Path:
-    """Where the entries live (module docstring)."""
+    """Where the entries live (module docstring).
+
+    Returns
+    -------
+    pathlib.Path
+        ``$NIKRAZ_REPLICATION_CACHE``, else ``$XDG_CACHE_HOME/nikraz-replication``, else
+        ``~/.cache/nikraz-replication`` (created when the first entry is written).
+    """
     if os.environ.get("NIKRAZ_REPLICATION_CACHE"):
         return Path(os.environ["NIKRAZ_REPLICATION_CACHE"])
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")

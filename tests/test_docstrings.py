@@ -12,7 +12,7 @@ import pytest
 from replication.observers import SPECS
 
 MODULES = ["replication", "replication.systems", "replication.errors", "replication.linalg", "replication.conditions",
-           "replication.formatting", "replication.inputs", "replication.outputs", "replication.planted",
+           "replication.formatting", "replication.inputs", "replication.outputs", "replication.claims_cache", "replication.planted",
            "replication.tolerances", "replication.observers", "replication.observers.core",
            "replication.observers.spec", "replication.observers.record", "replication.observers.stabilisation",
            "replication.observers.partition", "replication.observers.backends", "replication.observers.luenberger",
