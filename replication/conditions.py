@@ -27,7 +27,7 @@ from .tolerances import RANK_RTOL, RELIABLE_MARGIN
 sp = lazy_import("sympy")
 
 __all__ = ["Role", "Form", "Condition", "rank_equality", "crhp_rank_equality", "detectable", "solvability",
-           "theorem2_conditions"]
+           "theorem2_conditions", "discrete", "region_text"]
 
 
 class Role(enum.Enum):
@@ -174,6 +174,7 @@ def crhp_rank_equality(label: str, description: str, X, Y, rhs, *, X_exact=None,
     -------
     Condition
     """
+    domain = discrete(domain)
     dr = linalg.rank_decision(rhs, rtol)
     pd = linalg.crhp_pencil_rank(X, Y, dr.rank) if domain is None else domain.pencil_rank(X, Y, dr.rank)
     region = "closed-RHP" if domain is None else domain.region_text
@@ -239,6 +240,7 @@ def detectable(label: str, description: str, F, G, rtol=None, *, F_exact=None, G
     -------
     Condition
     """
+    domain = discrete(domain)
     d = linalg.detectability(F, G, rtol) if domain is None else domain.detectability(F, G, rtol)
     region, stable, boundary = (("Re >= 0", "Hurwitz", "the imaginary axis") if domain is None else
                                 (domain.region_text, domain.stable_name, "the stability boundary"))
@@ -262,6 +264,39 @@ def detectable(label: str, description: str, F, G, rtol=None, *, F_exact=None, G
                    f"{stable if exact else 'not ' + stable} ({test})")
     rk = min((c.rank for c in d.checks), default=k)
     return Condition(label, description, d.detectable, rk, k, d.margin, detail, exact, role, form, d.reliable)
+
+
+def discrete(domain):
+    """``domain`` when it is discrete-time, else None (the continuous code path and its texts,
+    unchanged since the thesis).
+
+    Parameters
+    ----------
+    domain : replication.domain.Domain or None
+
+    Returns
+    -------
+    Domain or None
+    """
+    return domain if domain is not None and domain.is_discrete else None
+
+
+def region_text(text: str, domain) -> str:
+    """A condition's description with "Re s >= 0" (and "sI", "s[" of its pencil) read in the
+    domain: "|z| >= 1" and z for a discrete-time system; unchanged for continuous time.
+
+    Parameters
+    ----------
+    text : str
+    domain : replication.domain.Domain or None
+
+    Returns
+    -------
+    str
+    """
+    if discrete(domain) is None:
+        return text
+    return text.replace("Re s >= 0", "|z| >= 1").replace("sI", "zI").replace("s[", "z[").replace("sE", "zE")
 
 
 def _exact_test(domain) -> str:
@@ -317,7 +352,7 @@ def solvability(label: str, description: str, factor: linalg.SVDFactor, Psi2, *,
 
 
 def theorem2_conditions(b, bx, labels, what, *, l2row_in_condition2: bool = False, rtol=None,
-                        forms=(Form.PRINTED, Form.PRINTED)) -> list[Condition]:
+                        forms=(Form.PRINTED, Form.PRINTED), domain=None) -> list[Condition]:
     """Theorem 2's Conditions 1 and 2 in the printed shape of every chapter, from row
     blocks ``core``, ``L2A`` = [L2 A …], ``L2row`` = [L2 0 …] and the pencil row
     s·``sX`` + ``s0`` = [sL2 − L2 A … −L2 …]:
@@ -341,6 +376,8 @@ def theorem2_conditions(b, bx, labels, what, *, l2row_in_condition2: bool = Fals
     l2row_in_condition2 : bool
     rtol : float, optional
     forms : (Form, Form)
+    domain : replication.domain.Domain, optional
+        Discrete time: Condition 2 for all |z| >= 1 (:func:`crhp_rank_equality`).
 
     Returns
     -------
@@ -364,6 +401,6 @@ def theorem2_conditions(b, bx, labels, what, *, l2row_in_condition2: bool = Fals
         kw2 = dict(X_exact=eX, Y_exact=eY, rhs_exact=erhs)
     c1 = rank_equality(labels[0], f"Theorem 2 Condition 1 ({what})", lhs1, rhs, rtol=rtol, role=Role.SOLVABILITY,
                        form=forms[0], **kw1)
-    c2 = crhp_rank_equality(labels[1], f"Theorem 2 Condition 2 ({what}), for all Re s >= 0", X, Y, rhs, rtol=rtol,
-                            role=Role.DETECTABILITY, form=forms[1], **kw2)
+    c2 = crhp_rank_equality(labels[1], region_text(f"Theorem 2 Condition 2 ({what}), for all Re s >= 0", domain), X, Y,
+                            rhs, rtol=rtol, role=Role.DETECTABILITY, form=forms[1], domain=domain, **kw2)
     return [c1, c2]

@@ -51,13 +51,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.signal
-import sympy as sp
 
 from . import linalg
 from .errors import InvalidSystem
 from .formatting import fmt_modes, fmt_num
+from .lazy import lazy_import
 from .tolerances import EIG_RTOL, NEAR_AXIS_RTOL, NEAR_UNIT_CIRCLE_RTOL, SAMPLING_ALIAS_RTOL
+
+# (a design in floating point needs neither: imported on first use, as in the design core)
+sp = lazy_import("sympy")
+_signal = lazy_import("scipy.signal")
 
 __all__ = ["Domain", "CONTINUOUS", "StabilityDecision", "schur_polynomial", "bilinear_image", "check_dt",
            "ZOHSampling", "sample_zoh", "sample_system"]
@@ -512,7 +515,7 @@ def sample_zoh(A, B, dt) -> ZOHSampling:
         raise InvalidSystem(f"B: must have n = {n} rows (as A), got shape {B.shape}")
     m = B.shape[1]
     Bc = B if m else np.zeros((n, 1))  # cont2discrete needs an input column
-    Ad, Bd, *_ = scipy.signal.cont2discrete((A, Bc, np.zeros((1, n)), np.zeros((1, Bc.shape[1]))), h, method="zoh")
+    Ad, Bd, *_ = _signal.cont2discrete((A, Bc, np.zeros((1, n)), np.zeros((1, Bc.shape[1]))), h, method="zoh")
     Bd = Bd[:, :m]
     eig = np.linalg.eigvals(A)
     mapped = np.exp(eig * h)
@@ -545,7 +548,8 @@ def sample_system(system, dt):
     Returns
     -------
     (system, ZOHSampling)
-        The sampled system (its matrices are the discrete-time model's) and the sampling record.
+        The sampled system (its matrices are the discrete-time model's, its ``dt`` the sample
+        time, so the design core designs it in discrete time) and the sampling record.
 
     Raises
     ------
@@ -555,15 +559,20 @@ def sample_system(system, dt):
     """
     from .systems import DescriptorSystem, LinearSystem, UnknownInputSystem
 
+    if getattr(system, "dt", None) is not None:
+        raise InvalidSystem(f"sample: the system is already discrete-time (dt = {fmt_num(system.dt)}); only a "
+                            "continuous system is sampled")
     if isinstance(system, LinearSystem):
         zs = sample_zoh(system.A, system.B, dt)
-        return LinearSystem.from_matrices(zs.Ad, zs.Bd, system.C, system.L), zs
+        return LinearSystem.from_matrices(zs.Ad, zs.Bd, system.C, system.L).in_discrete_time(zs.dt), zs
     if isinstance(system, UnknownInputSystem):
         m = system.B.shape[1]
         zs = sample_zoh(system.A, np.hstack([system.B, system.D]), dt)
-        return UnknownInputSystem.from_matrices(zs.Ad, zs.Bd[:, :m], system.C, zs.Bd[:, m:], system.L), zs
+        sampled = UnknownInputSystem.from_matrices(zs.Ad, zs.Bd[:, :m], system.C, zs.Bd[:, m:], system.L)
+        return sampled.in_discrete_time(zs.dt), zs
     if isinstance(system, DescriptorSystem):
-        return _sample_descriptor(system, dt)
+        sampled, zs = _sample_descriptor(system, dt)
+        return sampled.in_discrete_time(zs.dt), zs
     raise InvalidSystem(f"sample: a {type(system).__name__} has no ZOH model (a delay must be an integer number of "
                         "samples and a nonlinearity has no exact sampled form); give the discrete-time system instead")
 

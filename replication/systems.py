@@ -111,7 +111,7 @@ class _SystemMixin:
     @property
     def floats(self) -> dict:
         """The system's matrices (floating point) by their thesis letters."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "exact"}
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("exact", "dt")}
 
     @property
     def r(self) -> int:
@@ -120,6 +120,42 @@ class _SystemMixin:
     @property
     def p(self) -> int:
         return self.L.shape[0]
+
+    @property
+    def is_discrete(self) -> bool:
+        """x[k+1] = … with sample time ``dt`` (python-control's dt > 0), not x' = …"""
+        return self.dt is not None
+
+    @property
+    def domain(self):
+        """The system's time domain (:class:`replication.domain.Domain`): continuous, or
+        discrete with sample time ``dt`` (stable means Schur, |z| < 1)."""
+        from .domain import Domain
+
+        return Domain(self.dt)
+
+    def in_discrete_time(self, dt):
+        """The same matrices read as the discrete-time system x[k+1] = … with sample time ``dt``
+        (the matrices are taken as they are: to sample a continuous system use
+        :func:`replication.domain.sample_system`).
+
+        Parameters
+        ----------
+        dt : float
+            > 0 and finite (python-control's convention).
+
+        Returns
+        -------
+        system of the same class
+
+        Raises
+        ------
+        InvalidSystem
+            A bad ``dt``.
+        """
+        from .domain import check_dt
+
+        return dataclasses.replace(self, dt=check_dt(dt))
 
     def with_L(self, L):
         L_, Lx = _mat(L, "L", None, self.C.shape[1], why="the columns of C")
@@ -170,6 +206,7 @@ class NeutralSystem(_SystemMixin):
     C: np.ndarray
     L: np.ndarray
     exact: dict
+    dt: float | None = None
 
     @classmethod
     def from_matrices(cls, E, A, Ad, F, B, C, L) -> "NeutralSystem":
@@ -204,6 +241,7 @@ class DescriptorSystem(_SystemMixin):
     C: np.ndarray
     L: np.ndarray
     exact: dict
+    dt: float | None = None
 
     @classmethod
     def from_matrices(cls, E, A, B, C, L) -> "DescriptorSystem":
@@ -281,6 +319,7 @@ class UnknownInputSystem(_SystemMixin):
     D: np.ndarray
     L: np.ndarray
     exact: dict
+    dt: float | None = None
 
     @property
     def n(self) -> int:
@@ -318,6 +357,7 @@ class LinearSystem(_SystemMixin):
     C: np.ndarray
     L: np.ndarray
     exact: dict
+    dt: float | None = None
 
     @property
     def n(self) -> int:
@@ -357,6 +397,7 @@ class LipschitzSystem(_SystemMixin):
     gamma: float
     exact: dict
     f: object = dataclasses.field(default=None, repr=False, compare=False)
+    dt: float | None = None
 
     @property
     def n(self) -> int:

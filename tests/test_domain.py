@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from replication import linalg
 from replication.conditions import crhp_rank_equality, detectable
 from replication.domain import CONTINUOUS, Domain, bilinear_image, sample_system, sample_zoh, schur_polynomial
-from replication.errors import InvalidSystem, ObserverDoesNotExist
+from replication.errors import InvalidSystem, NotCertified
 from replication.observers.lipschitz_discrete import SteinLMI, difference_bound, solve_stein_lmi, stein_condition
 from replication.observers.stabilisation import StabilisationContext
 from strategies import int_matrices
@@ -249,6 +249,6 @@ def test_stein_strategy_refuses_an_uncertifiable_gamma():
     P1, P2 = np.array([[1.0]]), np.zeros((1, 1))
     ok = SteinLMI(0.01).stabilise(StabilisationContext(F22, G2, "N22", extras=dict(P1=P1, P2=P2)))
     assert abs(ok.N22[0, 0] - 0.9) < 1e-9 and ok.solver_status
-    with pytest.raises(ObserverDoesNotExist, match="Stein-form LMI"):  # 0.9 + γ > 1: V cannot decrease
+    with pytest.raises(NotCertified, match="Stein-form LMI"):  # 0.9 + γ > 1: V cannot decrease (sufficient only)
         SteinLMI(0.5).stabilise(StabilisationContext(F22, G2, "N22", extras=dict(P1=P1, P2=P2)))
     assert not stein_condition(solve_stein_lmi(F22, G2, P1, P2, 0.5), 0.5).holds

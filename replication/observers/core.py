@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import linalg
-from ..conditions import Condition, Form, Role, detectable, solvability
+from ..conditions import Condition, Form, Role, detectable, discrete, solvability
 from ..errors import InvalidSystem, NotCertified, NumericallyUnreliable, ObserverDoesNotExist
 from ..formatting import fmt_modes, fmt_num
 from ..lazy import lazy_import
@@ -74,6 +74,8 @@ def check_rtol(tol) -> float | None:
 def _check_system(spec: Spec, system) -> None:
     if spec.system_class is not None and not isinstance(system, spec.system_class):
         raise InvalidSystem(f"KIND {spec.kind} needs a {spec.system_class.__name__}, got {type(system).__name__}")
+    if getattr(system, "dt", None) is not None and spec.no_discrete_form:
+        raise InvalidSystem(f"dt: KIND {spec.kind} has no discrete-time form: {spec.no_discrete_form}")
 
 
 def sliding_gain_matrix(spec: Spec, r_tilde: int, sliding_gain=None, Gamma1=None) -> np.ndarray:
@@ -162,15 +164,22 @@ def _first_rows_solvable(sk: Skeleton, factor, rt: int) -> Condition:
                        np.asarray(sk.Psi)[:rt])
 
 
-def _detectability_condition(spec: Spec, F22, G2, rtol, exact_FG=None) -> Condition:
+def _detectability_condition(spec: Spec, F22, G2, rtol, exact_FG=None, domain=None) -> Condition:
     kw = {} if exact_FG is None else dict(F_exact=exact_FG[0], G_exact=exact_FG[1])
-    return detectable(spec.deciding_labels[Role.DETECTABILITY],
-                      f"pair (F22, G2) detectable, so that {spec.n22_label} can be made Hurwitz", F22, G2, rtol, **kw)
+    dom = discrete(domain)
+    if dom is None:
+        text = f"pair (F22, G2) detectable, so that {spec.n22_label} can be made Hurwitz"
+    else:
+        text = f"pair (F22, G2) detectable on {dom.region_text}, so that {spec.n22_label} can be made Schur"
+    return detectable(spec.deciding_labels[Role.DETECTABILITY], text, F22, G2, rtol, domain=dom, **kw)
 
 
 #: what a failing deciding condition of each role means, in a refusal's one line
 _FAILS_MEANING = {Role.SOLVABILITY: "the observer equations of Theorem 1 have no solution",
                   Role.DETECTABILITY: "N22 cannot be made Hurwitz (an unobservable mode with Re >= 0)"}
+#: the same for a discrete-time system (Schur: the closed unstable region is |z| >= 1)
+_FAILS_MEANING_DISCRETE = {**_FAILS_MEANING,
+                           Role.DETECTABILITY: "N22 cannot be made Schur (an unobservable mode with |z| >= 1)"}
 
 
 def _refuse(spec: Spec, system, cond: Condition, part: Partition, rtol, small: bool = True):
@@ -183,7 +192,8 @@ def _refuse(spec: Spec, system, cond: Condition, part: Partition, rtol, small: b
         printed = [c for c in spec.printed_conditions(system, part, exact=False, rtol=rtol)
                    if c.role is cond.role and c.form is Form.PRINTED]
         note = "".join(f"; NB {c.label} holds as printed (see the report)" for c in printed if c.holds)
-    meaning = _FAILS_MEANING[cond.role].replace("N22", spec.n22_label.split(" =")[0])
+    meanings = _FAILS_MEANING_DISCRETE if getattr(system, "dt", None) is not None else _FAILS_MEANING
+    meaning = meanings[cond.role].replace("N22", spec.n22_label.split(" =")[0])
     raise ObserverDoesNotExist(f"no observer: {cond.label} fails {how}, so {meaning} (thesis condition "
                                f"{spec.label(cond.role)}){note}", cond)
 
@@ -349,9 +359,9 @@ def _decide(spec, system, part, sk, factor, rtol, exact, options, refuse: bool):
                                         "in the row space of C)", first)
     F, G, Sp, Pr = fg_blocks(sk, factor, rt, FloatOps(rtol))
     exact_fg = lazy.FG() if exact and c1.exact_holds else None
-    c2 = _detectability_condition(spec, F[1][1], G[1], rtol, exact_fg)
+    c2 = _detectability_condition(spec, F[1][1], G[1], rtol, exact_fg, system.domain)
     if not c2.reliable and c2.exact_holds is None and c1.verdict is not False and lazy.affordable(sk):
-        c2 = _detectability_condition(spec, F[1][1], G[1], rtol, lazy.FG())
+        c2 = _detectability_condition(spec, F[1][1], G[1], rtol, lazy.FG(), system.domain)
     if refuse:
         _require(spec, system, c2, part, rtol, small)
     return [c1, c2], F, G, Sp, Pr
@@ -416,7 +426,7 @@ def _stabilise(spec, system, sk, factor, part, F, G, rtol, poles, Z2, options) -
     if Z2 is not None and poles is not None:
         raise InvalidSystem("give either poles or Z2, not both (a given Z2 fixes N22 = F22 - Z2 G2)")
     extras = spec.stabilisation_extras(system, sk, factor, part, **options)
-    ctx = StabilisationContext(F[1][1], G[1], spec.n22_label, rtol, extras)
+    ctx = StabilisationContext(F[1][1], G[1], spec.n22_label, rtol, extras, discrete(system.domain))
     if Z2 is not None:
         return GivenZ2(linalg.as_float_matrix(Z2, "Z2") if np.size(Z2) else np.zeros(np.shape(Z2))).stabilise(ctx)
     return spec.strategy(system, poles=poles, **options).stabilise(ctx)
@@ -462,7 +472,9 @@ def verify(d: ObserverDesign) -> ObserverDesign:
 
     * every Theorem 1 residual relative to its terms ≤ ``VERIFY_RTOL``, and relative to the
       size of the equation's data ≤ ``VERIFY_FORWARD_RTOL`` (huge gains cannot hide it);
-    * max Re eig(N22) < −``NEAR_AXIS_RTOL``·max(1, ‖N22‖) (Hurwitz with margin);
+    * max Re eig(N22) < −``NEAR_AXIS_RTOL``·max(1, ‖N22‖) (Hurwitz with margin), or for a
+      discrete-time system 1 − max |eig(N22)| > ``NEAR_UNIT_CIRCLE_RTOL``·max(1, ‖N22‖)
+      (Schur with margin, :meth:`replication.domain.Domain.stability`);
     * every requested pole matched by an achieved one to ``POLE_RTOL`` relative.
 
     Returns
@@ -492,16 +504,22 @@ def verify(d: ObserverDesign) -> ObserverDesign:
     eig = np.linalg.eigvals(N22) if N22.size else np.zeros(0)
     max_re = float(np.max(eig.real)) if eig.size else None
     thr = -NEAR_AXIS_RTOL * max(1.0, float(np.linalg.norm(N22, 2)) if N22.size else 1.0)
-    if max_re is not None and not max_re < thr:
+    dom = discrete(getattr(d.system, "domain", None))
+    schur = None if dom is None else dom.stability(N22)
+    if dom is None and max_re is not None and not max_re < thr:
         failures.append(f"N22 is not Hurwitz with margin: eigenvalues {fmt_modes(eig)} (need max Re < {thr:.2g})")
         tags.append("N22 is not Hurwitz with margin")
+    if schur is not None and not schur.stable:
+        failures.append(f"N22 is not Schur with margin: eigenvalues {fmt_modes(eig)} (need max |z| < "
+                        f"{1 - schur.threshold:.6g})")
+        tags.append("N22 is not Schur with margin")
     errs = _pole_errors(d.stabilisation.requested, eig)
     bad = [e for e in errs if not e <= POLE_RTOL]
     if bad:
         failures.append(f"achieved N22 eigenvalues {fmt_modes(eig)} differ from the requested "
                         f"{fmt_modes(d.stabilisation.requested)} by up to {max(bad):.2g} (relative) > {POLE_RTOL:g}")
         tags.append("the achieved N22 eigenvalues differ from the requested ones")
-    v = Verification(rel, VERIFY_RTOL, max_re, thr, tuple(errs), POLE_RTOL, tuple(failures))
+    v = Verification(rel, VERIFY_RTOL, max_re, thr, tuple(errs), POLE_RTOL, tuple(failures), schur)
     out = dataclasses.replace(d, verification=v)
     if failures:
         first = failures[0] if len(failures[0]) <= 100 else tags[0]  # (a spectrum can be long: the JSON has it)

@@ -133,9 +133,10 @@ class DescriptorSpec(Spec):
         L2x = _exact_L2(s, part) if exact else None
         b = _theorem2_blocks(s, part.L2, FloatOps())
         bx = None if L2x is None else _theorem2_blocks(s, L2x, ExactOps)
-        printed = theorem2_conditions(b, bx, ("(6.23)", "(6.24)"), "as printed", l2row_in_condition2=True, rtol=rtol)
+        printed = theorem2_conditions(b, bx, ("(6.23)", "(6.24)"), "as printed", l2row_in_condition2=True, rtol=rtol,
+                                      domain=s.domain)
         corrected = theorem2_conditions(b, bx, ("(6.23)", "(6.24) corrected"), "corrected: no [L2 0] row in the LHS",
-                                        rtol=rtol, forms=(Form.CORRECTED, Form.CORRECTED))[1]
+                                        rtol=rtol, forms=(Form.CORRECTED, Form.CORRECTED), domain=s.domain)[1]
         return printed + [corrected, _printed_6_48(s, part, rtol)]
 
 

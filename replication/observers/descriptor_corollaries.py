@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import linalg
-from ..conditions import Condition, crhp_rank_equality, rank_equality
+from ..conditions import Condition, crhp_rank_equality, discrete, rank_equality, region_text
 from ..errors import InvalidSystem
 from ..systems import DescriptorSystem
 from .backends import FloatOps
@@ -59,7 +59,8 @@ def corollary1_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
     Au = solve_Au(sys.E, sys.A, FloatOps(rtol))
     N = n + q
     c1 = Condition("(6.58)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
-    c2 = _pencil_equals("(6.59)", "Rank(sI - A_u) = Rank(W) - q for all Re s >= 0", np.eye(N), Au, dW.rank - q)
+    c2 = _pencil_equals("(6.59)", "Rank(sI - A_u) = Rank(W) - q for all Re s >= 0", np.eye(N), Au, dW.rank - q,
+                        sys.domain)
     return [c1, c2]
 
 
@@ -71,17 +72,24 @@ def corollary2_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
     part = partition_L(sys.L, sys.C, rtol)
     T = np.vstack([part.L2, sys.C])
     c1 = Condition("(6.65)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
-    c2 = _pencil_equals("(6.66)", "Rank(s[L2; C] - [L2; C] A_u) = Rank(W) - q for all Re s >= 0", T, T @ Au, dW.rank - q)
+    c2 = _pencil_equals("(6.66)", "Rank(s[L2; C] - [L2; C] A_u) = Rank(W) - q for all Re s >= 0", T, T @ Au, dW.rank - q,
+                        sys.domain)
     return [c1, c2]
 
 
-def _pencil_equals(label, description, X, Y, target: int) -> Condition:
-    """rank(sX − Y) = target for all Re s ≥ 0, for a target that need not be a rank of
-    anything (as in (6.59), (6.66)): decided by the normal rank and the finite
-    candidate set of :func:`linalg.crhp_pencil_rank`."""
-    d = linalg.crhp_pencil_rank(X, Y, target)
+def _pencil_equals(label, description, X, Y, target: int, domain=None) -> Condition:
+    """rank(sX − Y) = target for all Re s ≥ 0 (|z| ≥ 1 for a discrete-time system), for a
+    target that need not be a rank of anything (as in (6.59), (6.66)): decided by the normal
+    rank and the finite candidate set of :func:`linalg.crhp_pencil_rank`."""
+    d = _pencil_rank(X, Y, target, domain)
     detail = f"normal rank {d.normal_rank}, required {target}"
-    return Condition(label, description, d.holds, d.normal_rank, target, d.margin, detail)
+    return Condition(label, region_text(description, domain), d.holds, d.normal_rank, target, d.margin, detail)
+
+
+def _pencil_rank(X, Y, target: int, domain):
+    """The pencil decision in the system's domain (the closed RHP, or |z| ≥ 1)."""
+    dom = discrete(domain)
+    return linalg.crhp_pencil_rank(X, Y, target) if dom is None else dom.pencil_rank(X, Y, target)
 
 
 def q_matrices(sys: DescriptorSystem, rtol=None) -> dict:
@@ -118,7 +126,8 @@ def corollary3_printed(sys: DescriptorSystem, rtol=None) -> list[Condition]:
     c1 = rank_equality("(6.72)", "Corollary 3 Condition 1", np.vstack([R, L2 @ Ared, sys.C, L2]), rhs, rtol=rtol)
     X = np.vstack([L2, np.zeros((R.shape[0] + sys.C.shape[0], sys.N))])
     Y = np.vstack([L2 @ Ared, -R, -sys.C])
-    c2 = crhp_rank_equality("(6.73)", "Corollary 3 Condition 2, for all Re s >= 0", X, Y, rhs, rtol=rtol)
+    c2 = crhp_rank_equality("(6.73)", region_text("Corollary 3 Condition 2, for all Re s >= 0", sys.domain), X, Y, rhs,
+                            rtol=rtol, domain=sys.domain)
     return [c1, c2]
 
 
@@ -129,7 +138,8 @@ def corrected_special_case_1_2(sys: DescriptorSystem, rtol=None) -> list[Conditi
     c1 = Condition("(6.58)/(6.65)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
     X = np.vstack([sys.E, np.zeros_like(sys.C)])
     Y = np.vstack([sys.A, -sys.C])
-    d = linalg.crhp_pencil_rank(X, Y, n + q)
-    c2 = Condition("(6.59)/(6.66) corrected", "Rank [sE - A; C] = n + q for all Re s >= 0", d.holds, d.normal_rank,
+    d = _pencil_rank(X, Y, n + q, sys.domain)
+    c2 = Condition("(6.59)/(6.66) corrected", region_text("Rank [sE - A; C] = n + q for all Re s >= 0", sys.domain),
+                   d.holds, d.normal_rank,
                    n + q, d.margin, "rank drops at " + ", ".join(f"{z:.6g}" for z in d.drops) if d.drops else "")
     return [c1, c2]

@@ -520,10 +520,19 @@ class LipschitzSpec(UnknownInputSpec):
         if poles is not None:
             raise InvalidSystem("poles: the Lipschitz design chooses Z2 by the LMI of Condition C, not by placement "
                                 "(give Z2 to fix it yourself)")
+        if system.dt is not None:  # discrete time: the Stein form of the same Lyapunov argument
+            from .lipschitz_discrete import SteinLMI
+
+            return SteinLMI(system.gamma)
         return LipschitzLMI(system.gamma)
 
     def strategy_conditions(self, system, *, rtol=None):
-        """Condition C: (5.20) as printed and the derived LMI (:func:`lmi_conditions`)."""
+        """Condition C: (5.20) as printed and the derived LMI (:func:`lmi_conditions`); for a
+        discrete-time system the Stein-form LMI instead (:mod:`.lipschitz_discrete`)."""
+        if system.dt is not None:
+            from .lipschitz_discrete import stein_conditions
+
+            return stein_conditions(system, rtol)
         return lmi_conditions(system, rtol)
 
     def stabilisation_extras(self, system, sk, factor, part, **options):

@@ -40,13 +40,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..conditions import Condition, Form, Role
-from ..errors import NumericallyUnreliable, ObserverDoesNotExist
+from ..errors import NotCertified, NumericallyUnreliable
 from ..formatting import fmt_num
 from ..tolerances import LMI_MARGIN, LMI_RECHECK_RTOL, LMI_RELIABLE_FACTOR
 from .lipschitz import compressed, reduced_blocks
 from .stabilisation import Stabilisation, StabilisationContext
 
-__all__ = ["STEIN_LABEL", "stein_lmi_matrix", "solve_stein_lmi", "stein_condition", "SteinLMI", "difference_bound"]
+__all__ = ["STEIN_LABEL", "stein_lmi_matrix", "solve_stein_lmi", "stein_condition", "stein_conditions", "SteinLMI",
+           "difference_bound"]
 
 STEIN_LABEL = "(5.20) Stein form"
 
@@ -220,17 +221,19 @@ class SteinLMI:
 
         Raises
         ------
-        ObserverDoesNotExist
-            The LMI has no solution (the Lyapunov certificate does not exist).
+        NotCertified
+            The LMI has no solution with margin: no Lyapunov certificate, which is sufficient
+            only, so existence stays open (as for the continuous LMI: exit 5, never "does not
+            exist").
         NumericallyUnreliable
             Feasible only by a margin too small to trust.
         """
         sol = solve_stein_lmi(ctx.F22, ctx.G2, ctx.extras["P1"], ctx.extras["P2"], self.gamma)
         cond = stein_condition(sol, self.gamma)
         if not cond.holds:
-            raise ObserverDoesNotExist(f"no discrete-time Lipschitz sliding mode functional observer certified: the "
-                                       f"Stein-form LMI ({STEIN_LABEL}) has no solution with margin for gamma = "
-                                       f"{fmt_num(self.gamma)}: {cond.detail}", cond)
+            raise NotCertified(f"not certified: (5.39) and (5.44) hold on |z| >= 1, but the Stein-form LMI "
+                               f"({STEIN_LABEL}, sufficient only) has no solution with margin for gamma = "
+                               f"{fmt_num(self.gamma)}: {cond.detail}", cond)
         if not cond.reliable:
             raise NumericallyUnreliable(f"the LMI {STEIN_LABEL} is feasible only by a margin too small to trust: "
                                         f"{cond.detail}", cond)
@@ -238,4 +241,25 @@ class SteinLMI:
         cert = {k: sol[k] for k in ("R", "T", "beta", "max_eig_M", "min_eig_R")}
         return Stabilisation("LMI (5.20) in Stein form, cvxpy + Clarabel, re-checked by eigenvalues", sol["Z2"], N22,
                              (), tuple(complex(z) for z in np.linalg.eigvals(N22)), (), str(sol["status"]),
-                             float(sol["margin"]), cert)
+                             float(sol["margin"]), cert, cond)
+
+
+def stein_conditions(system, rtol=None) -> list[Condition]:
+    """Condition C of a discrete-time Lipschitz system: the Stein-form LMI for its γ, solved
+    on the blocks the design computes (``lipschitz._blocks``); the deciding form (the printed
+    (5.20) is continuous-time and not evaluated).
+
+    Parameters
+    ----------
+    system : LipschitzSystem
+        With ``dt``.
+    rtol : float, optional
+
+    Returns
+    -------
+    list of Condition
+    """
+    from .lipschitz import _blocks
+
+    b, _ = _blocks(system, rtol)
+    return [stein_condition(solve_stein_lmi(b["F22"], b["G2"], b["P1"], b["P2"], system.gamma), system.gamma)]

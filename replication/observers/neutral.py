@@ -83,6 +83,9 @@ class NeutralSpec(Spec):
     surface_equation = "e_y = K_surface e = K_surface z^ - G y; sliding surface e_y = 0   (3.3), (3.12) with e of (3.2d)"
     error_dynamics = ("[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 + Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
                       "N_ij the blocks of Q N Q^T; Gamma1 = -sliding_gain I is stabilising   (3.21)")
+    no_discrete_form = ("the design works on the descriptor form (3.5), whose variable contains the derivative "
+                        "x~'(t), and the delay tau is not a number of samples; with a delay of d samples the discrete "
+                        "system is delay-free of order (d + 1) n: give that as KIND descriptor or darouach")
     reaching_label = "(3.20)"
     legend_entries = {
         "N": ("observer state matrix (p x p)", "(3.2a); N P E + J C - P A = 0 (3.16)"),

@@ -4,7 +4,9 @@ An observer exists for a system iff it exists for every equivalent one (issue 17
 
 * z → S_L z (L → S_L L, any invertible diagonal S_L: the functionals' units),
 * y → S_C y (C → S_C C: the outputs' units),
-* a change of time scale t → t/τ (A, B, D, A_d → τ A, τ B, τ D, τ A_d; E and F̃ stay),
+* a change of time scale t → t/τ (A, B, D, A_d → τ A, τ B, τ D, τ A_d; E and F̃ stay) —
+  continuous time only: in discrete time (a system with ``dt``) A is a one-step map whose
+  spectrum decides Schur stability, so τ = 1 there,
 * the state equation multiplied by ρ (E, A, B, … → ρ E, ρ A, ρ B, … in Ch. 3 and 6),
 * the unknown inputs' units (the columns of D in Ch. 4),
 * in Ch. 5 only uniform output and functional units (ξ = [y; z] → s ξ, γ → τ γ / s),
@@ -193,11 +195,11 @@ def normalise(spec, system) -> Normalisation:
         return Normalisation(system.rescaled(sc), SL, SC, tau, rho)
     if kind == "descriptor":
         rho = power_of_two(_size(system.E))
-        tau = power_of_two(_size(system.A) / _size(system.E))
+        tau = 1.0 if system.dt is not None else power_of_two(_size(system.A) / _size(system.E))
         r = np.full(system.n, rho)
         sc.update(E=(r, None), A=(r * tau, None), B=(r * tau, None))
         return Normalisation(system.rescaled(sc), SL, SC, tau, rho)
-    tau = power_of_two(_size(system.A))
+    tau = 1.0 if system.dt is not None else power_of_two(_size(system.A))
     t = np.full(system.n, tau)
     sc.update(A=(t, None), B=(t, None))
     other = {}
@@ -210,7 +212,7 @@ def normalise(spec, system) -> Normalisation:
 
 def _lipschitz(system) -> Normalisation:
     """Ch. 5: time (γ → τγ) and one unit for y and z together (γ → γ/s), so that (5.19) keeps its meaning."""
-    tau = power_of_two(_size(system.A))
+    tau = 1.0 if system.dt is not None else power_of_two(_size(system.A))
     s = power_of_two(_size(system.C, system.L))
     t = np.full(system.n, tau)
     sc = {"A": (t, None), "B": (t, None), "C": (np.full(system.r, s), None), "L": (np.full(system.p, s), None)}

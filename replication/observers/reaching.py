@@ -159,9 +159,14 @@ def reaching_region(d, initial_error_bound: float | None = None) -> ReachingRegi
     -------
     ReachingRegion or None
         None when there is no sliding part (r̃ = 0) or, in Chapter 5, no LMI certificate
-        (a given Z2): then the nonlinearity is not bounded and no region is guaranteed.
+        (a given Z2): then the nonlinearity is not bounded and no region is guaranteed; and
+        for a discrete-time design, where the continuous reaching condition has no meaning
+        (the discrete switching law and its quasi-sliding band are
+        :mod:`replication.simulate.discrete_sliding`'s).
     """
     rt = d.r_tilde
+    if getattr(d.system, "dt", None) is not None:
+        return None
     if rt == 0 or (d.kind == "lipschitz" and not d.partition_orthogonal):
         return None  # (the certificate of a normalised Lipschitz design is in the representative's units)
     warnings = tuple(unstable_mode_warnings(d))

@@ -153,6 +153,10 @@ class Verification:
     pole_threshold : float
     failures : tuple of str
         Human-readable reasons; empty when the design passed.
+    schur : replication.domain.StabilityDecision or None
+        For a discrete-time system: N22 Schur with margin (1 − spectral radius against its
+        threshold), the check that replaces the Hurwitz one (``max_real_n22`` and
+        ``hurwitz_threshold`` are then informative only); None in continuous time.
     """
 
     relative_residuals: dict
@@ -162,6 +166,7 @@ class Verification:
     pole_errors: tuple
     pole_threshold: float
     failures: tuple = ()
+    schur: object = None
 
     @property
     def ok(self) -> bool:

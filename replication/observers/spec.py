@@ -26,12 +26,13 @@ is the core's (:mod:`replication.observers.core`) and exists once.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 from ..conditions import Role
 from .stabilisation import PolePlacement
 
-__all__ = ["Skeleton", "Spec", "COMMON_LEGEND"]
+__all__ = ["Skeleton", "Spec", "COMMON_LEGEND", "difference_equations"]
 
 
 @dataclass(frozen=True)
@@ -106,6 +107,10 @@ class Spec:
         Theorem 1's reaching condition e_yᵀ e_y' < −η |e_y| in this chapter ("(3.20)", …).
     legend_entries : dict[str, tuple[str, str]]
         The chapter's own observer matrices: key → (role, the equation it enters).
+    no_discrete_form : str
+        Empty when the chapter's algebra carries over to discrete time (a system with
+        ``dt``: the same Theorem 1, N22 Schur; ARCHITECTURE.md); otherwise why it does not
+        (the refusal's message).
     """
 
     kind = ""
@@ -131,6 +136,7 @@ class Spec:
     error_dynamics = ""
     reaching_label = ""
     legend_entries: dict = {}
+    no_discrete_form = ""
 
     # -------------------------------------------------------------- to override
     def unknowns(self, system) -> list[tuple[str, int]]:
@@ -199,6 +205,16 @@ class Spec:
         out = list(self.observer_equations) + [self.error_definition]
         return out + [x for x in (self.surface_equation, self.error_dynamics) if x]
 
+    def discrete_equations(self) -> list[str]:
+        """:meth:`equations` as difference equations (a system with ``dt``: v' becomes v[k+1],
+        every other signal is taken at step k, Hurwitz becomes Schur).
+
+        Returns
+        -------
+        list of str
+        """
+        return difference_equations(self.equations())
+
     def legend(self, keys) -> dict:
         """Key → {"role", "equation"} for every key of a design's ``observer`` (:data:`COMMON_LEGEND`
         for the keys every chapter shares, :attr:`legend_entries` for the chapter's own).
@@ -236,3 +252,27 @@ COMMON_LEGEND = {
     "Z2": ("free parameter of the last p - r~ rows: chosen to make N22 Hurwitz (pole placement, or the LMI in Ch. 5)",
            "X2 = Psi2 Sigma^+ + Z2 (I - Sigma Sigma^+)"),
 }
+
+
+#: the signals of the chapters' equations (longest first, so that e_y is not read as e)
+_SIGNALS = ("e_y", "e_1", "omega", "xi", "z^", "f~", "w", "y", "u", "e", "z", "x")
+_SIGNAL_RE = re.compile(r"(?<![A-Za-z0-9_])(" + "|".join(re.escape(v) for v in _SIGNALS) + r")(?![A-Za-z0-9_^~\[])('?)")
+
+
+def difference_equations(lines) -> list[str]:
+    """The continuous-time equations of a chapter read in discrete time: each signal v' is
+    v[k+1], every other signal v is v[k], "Hurwitz" is "Schur" (the algebra of Theorem 1 is
+    the same with the shift for the derivative; ARCHITECTURE.md).
+
+    Parameters
+    ----------
+    lines : iterable of str
+
+    Returns
+    -------
+    list of str
+    """
+    def shift(m):
+        return f"{m.group(1)}[k+1]" if m.group(2) else f"{m.group(1)}[k]"
+
+    return [_SIGNAL_RE.sub(shift, line).replace("Hurwitz", "Schur") for line in lines]

@@ -1,4 +1,5 @@
-"""Step 4 of every Design Algorithm: choose Z2 so that N22 = F22 − Z2 G2 is Hurwitz.
+"""Step 4 of every Design Algorithm: choose Z2 so that N22 = F22 − Z2 G2 is Hurwitz
+(Schur, inside the unit disk, for a discrete-time system: the context's ``domain``).
 
 A *stabilisation strategy* is an object with ``stabilise(ctx) -> Stabilisation``; the
 core calls it with the chapter's F22, G2 (and whatever else the strategy needs, in
@@ -21,11 +22,15 @@ import numpy as np
 from .. import linalg
 from ..errors import InvalidSystem
 
-__all__ = ["Stabilisation", "StabilisationContext", "PolePlacement", "GivenZ2", "DEFAULT_POLES_RULE"]
+__all__ = ["Stabilisation", "StabilisationContext", "PolePlacement", "GivenZ2", "DEFAULT_POLES_RULE",
+           "DEFAULT_POLES_RULE_DISCRETE"]
 
 #: The spectrum of N22 placed when no ``poles`` are given (``linalg.place_output_injection``).
 DEFAULT_POLES_RULE = ("the fixed modes of N22 (eigenvalues no Z2 can move) are kept and the movable ones placed "
                       "at -1, -2, ..., -k")
+#: the same for a discrete-time system (``replication.domain.Domain.default_poles``)
+DEFAULT_POLES_RULE_DISCRETE = ("the fixed modes of N22 are kept and the movable ones placed at exp(-dt), exp(-2 dt), "
+                               "..., exp(-k dt) (the ZOH images of -1, -2, ..., -k)")
 
 
 @dataclass(frozen=True)
@@ -41,6 +46,8 @@ class StabilisationContext:
     rtol : float or None
     extras : dict
         Chapter data a strategy needs (e.g. P1, P2 and the Lipschitz constant for Chapter 5).
+    domain : replication.domain.Domain or None
+        The system's time domain (None or continuous: Hurwitz; discrete: Schur).
     """
 
     F22: np.ndarray
@@ -48,6 +55,7 @@ class StabilisationContext:
     what: str
     rtol: float | None = None
     extras: dict = field(default_factory=dict)
+    domain: object = None
 
 
 @dataclass(frozen=True)
@@ -96,7 +104,8 @@ class PolePlacement:
     ----------
     poles : sequence of complex, optional
         All p − r̃ wanted eigenvalues of N22, fixed modes included; when omitted the fixed
-        modes are kept and the movable ones go to −1, −2, … (``linalg.default_poles``).
+        modes are kept and the movable ones go to −1, −2, … (``linalg.default_poles``), or
+        for a discrete-time system (``ctx.domain``) to e^{−h}, e^{−2h}, … inside the unit disk.
     """
 
     def __init__(self, poles=None):
@@ -104,7 +113,10 @@ class PolePlacement:
 
     def stabilise(self, ctx: StabilisationContext) -> Stabilisation:
         """Place the poles (see class docstring)."""
-        pl = linalg.place_output_injection(ctx.F22, ctx.G2, self.poles, what=ctx.what, rtol=ctx.rtol)
+        if ctx.domain is not None and ctx.domain.is_discrete:  # inside the unit disk, defaults exp(-k dt)
+            pl = ctx.domain.place(ctx.F22, ctx.G2, self.poles, what=ctx.what, rtol=ctx.rtol)
+        else:
+            pl = linalg.place_output_injection(ctx.F22, ctx.G2, self.poles, what=ctx.what, rtol=ctx.rtol)
         N22 = ctx.F22 - pl.Z @ ctx.G2
         return Stabilisation(pl.method, pl.Z, N22, pl.requested, pl.achieved, pl.fixed_modes)
 

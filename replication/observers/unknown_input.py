@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import linalg
-from ..conditions import Condition, Form, Role, crhp_rank_equality, rank_equality, theorem2_conditions
+from ..conditions import Condition, Form, Role, crhp_rank_equality, rank_equality, region_text, theorem2_conditions
 from ..lazy import lazy_import
 from ..systems import UnknownInputSystem
 from . import core
@@ -126,7 +126,7 @@ class UnknownInputSpec(Spec):
         L2x = _exact_L2(s, part) if exact else None
         bx = None if L2x is None else self.theorem_blocks(s, L2x, ExactOps)
         return theorem2_conditions(self.theorem_blocks(s, part.L2, FloatOps()), bx, (self.thesis_labels[Role.SOLVABILITY],
-                                   self.thesis_labels[Role.DETECTABILITY]), "as printed", rtol=rtol)
+                                   self.thesis_labels[Role.DETECTABILITY]), "as printed", rtol=rtol, domain=s.domain)
 
     def theorem_blocks(self, s, L2, ops):
         """Row blocks of (4.45)/(4.48): core [CA CD; C 0], [L2 A, L2 D], [L2 0] and the pencil row."""
@@ -241,15 +241,15 @@ def special_case_conditions(system: UnknownInputSystem, rtol=None) -> list[Condi
     b = SPEC.theorem_blocks(system, np.eye(n), FloatOps())
     bx = SPEC.theorem_blocks(system, sp.eye(n), ExactOps) if system.exact is not None else None
     out = theorem2_conditions(b, bx, ("(4.45) with L2 = I", "(4.48) with L2 = I"), "special case L = L2 = I",
-                              rtol=rtol)
+                              rtol=rtol, domain=system.domain)
     C, D, A = system.C, system.D, system.A
     out.append(rank_equality("(4.51)", "matching condition Rank(CD) = Rank(D)", C @ D, D, rtol=rtol))
     X = np.block([[np.eye(n), np.zeros((n, q))], [np.zeros((system.r, n + q))]])
     Y = np.block([[A, -D], [-C, np.zeros((system.r, q))]])
     for label, target in (("(4.52) as printed", n + m), ("(4.52) with n + q", n + q)):
         ref = np.eye(target)  # a constant matrix of the target rank
-        kw = dict(rtol=rtol, form=Form.PRINTED if "printed" in label else Form.CORRECTED)
-        text = f"Rank [sI - A, D; C, 0] = {target} for all Re s >= 0"
+        kw = dict(rtol=rtol, form=Form.PRINTED if "printed" in label else Form.CORRECTED, domain=system.domain)
+        text = region_text(f"Rank [sI - A, D; C, 0] = {target} for all Re s >= 0", system.domain)
         c = crhp_rank_equality(label, text, X, Y, ref, **kw)
         if not c.reliable:  # settle it over the rationals (the float data, exactly)
             Xe, Ye, Re = (sp.Matrix(M.shape[0], M.shape[1], [sp.Rational(float(v)) for v in M.flat]) for M in (X, Y, ref))
