@@ -13,6 +13,7 @@ only the deciding forms, and the printed pencils dominate the cost at large n).
 """
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import json
 from dataclasses import dataclass, field
@@ -28,6 +29,12 @@ __all__ = ["COMMON_OPTIONS", "OPTION_HELP", "EXIT_STATUS", "Outcome", "help_epil
 
 #: option keys every KIND accepts in the system file (besides its matrices and scalars)
 COMMON_OPTIONS = ("poles", "Z1", "Z2", "tol", "sliding_gain", "Gamma1", "initial_error_bound")
+#: the time-domain keys: "dt" (the system is discrete-time), "sample" (sample a continuous one)
+TIME_KEYS = ("dt", "sample")
+#: options that have a meaning in continuous time only, and why (refused together with a time key)
+CONTINUOUS_ONLY = {"initial_error_bound": "the reaching region of Theorem 1's reaching condition is a continuous-time "
+                                          "statement; a discrete-time switching law has a quasi-sliding band instead "
+                                          "(replication.simulate.discrete_sliding)"}
 #: what each option means and its default (for --help and the README)
 OPTION_HELP = {
     "poles": "the wanted spectrum of N22, all p - r~ eigenvalues including the fixed modes; a complex pair as "
@@ -38,7 +45,13 @@ OPTION_HELP = {
     "sliding_gain": "g > 0: the stabilising Gamma1 = -g I (Ch. 3, 6) or +g I (Ch. 4, 5). Default: 1",
     "Gamma1": "a full r~ x r~ sliding gain instead of sliding_gain (checked to be stabilising)",
     "initial_error_bound": "rho > 0: also report the smallest sliding gain that guarantees reaching the surface from "
-                           "every initial error |e(0)| <= rho",
+                           "every initial error |e(0)| <= rho (continuous time only)",
+    "dt": "h > 0: the matrices are those of the discrete-time system x[k+1] = A x[k] + ... with sample time h "
+          "(python-control's dt > 0): N22 Schur, poles inside the unit disk, default exp(-dt), exp(-2 dt), ... "
+          "Not for KIND neutral. Default: continuous time",
+    "sample": "{\"dt\": h, \"method\": \"zoh\"}: sample the continuous system with a zero-order hold first "
+              "(scipy.signal.cont2discrete; the output reports it) and design in discrete time. darouach, "
+              "unknown-input, descriptor",
 }
 #: exit status → meaning (the README's table, --help)
 EXIT_STATUS = {
@@ -136,7 +149,7 @@ def load_system(kind: str, path: str, exact: bool = False):
     spec = _spec(kind)
     data = inputs.read_json_object(path, exact=exact)
     keys, factory = _input_form(spec, data)
-    allowed = set(keys) | set(COMMON_OPTIONS) | set(spec.scalar_keys)
+    allowed = set(keys) | set(COMMON_OPTIONS) | set(spec.scalar_keys) | set(TIME_KEYS)
     needed = tuple(keys) + tuple(spec.scalar_keys)
     missing = [k for k in needed if k not in data]
     unknown = sorted(set(data) - allowed)
@@ -157,10 +170,75 @@ def load_system(kind: str, path: str, exact: bool = False):
         floats[k], exacts[k] = (m[0], m[1]) if exact else (m, None)
     for k in spec.scalar_keys:
         floats[k] = exacts[k] = inputs.number(data[k], k, positive=True)
-    prepared = redundancy.prepare(spec, factory, floats, exacts if exact else None)
+    dt, sample = _time_domain(spec, data, inputs)
     opts = _options(data, inputs, linalg)
+    prepared = redundancy.prepare(spec, factory, floats, exacts if exact else None)
+    prepared, sampling = _in_time_domain(spec, prepared, dt, sample)
     opts["prepared"] = prepared
+    if sampling is not None:
+        opts["sampling"] = sampling
     return spec, prepared.system, opts
+
+
+def _time_domain(spec, data, inputs):
+    """(dt, sample dt) of the system file, each None when absent; every misuse one line."""
+    from .domain import check_dt
+
+    given = [k for k in TIME_KEYS if k in data]
+    if not given:
+        return None, None
+    if len(given) == 2:
+        raise InvalidSystem("dt and sample: give dt (the matrices are already discrete-time) or sample (a continuous "
+                            "system to be sampled), not both")
+    key = given[0]
+    if spec.no_discrete_form:
+        raise InvalidSystem(f"{key}: KIND {spec.kind} has no discrete-time form: {spec.no_discrete_form}")
+    clash = [k for k in CONTINUOUS_ONLY if k in data]
+    if clash:
+        raise InvalidSystem(f"{clash[0]}: continuous time only, but {key} makes the system discrete-time: "
+                            f"{CONTINUOUS_ONLY[clash[0]]}")
+    value, where = data[key], key
+    if key == "sample":
+        if not isinstance(value, dict):
+            raise InvalidSystem('sample: must be an object {"dt": h, "method": "zoh"}')
+        extra = sorted(set(value) - {"dt", "method"})
+        if extra:
+            raise InvalidSystem(f'sample: unknown key {inputs.show_key(extra[0], 30)}; sample takes "dt" and "method"')
+        if "dt" not in value:
+            raise InvalidSystem('sample: missing "dt" (the sample time h > 0)')
+        if value.get("method", "zoh") != "zoh":
+            raise InvalidSystem(f"sample.method: only \"zoh\" (zero-order hold) is supported, got "
+                                f"{inputs.show_key(value.get('method'), 30)}")
+        if spec.kind == "lipschitz":
+            raise InvalidSystem("sample: KIND lipschitz has no exact ZOH model (e^{Ah} x + int e^{A(h-s)} f(x(s)) ds is "
+                                "not a function of x[k]); give the discrete-time system with dt")
+        value, where = value["dt"], "sample.dt"
+    try:
+        h = check_dt(value if value is None or isinstance(value, (bool, str, list, dict)) else inputs.number(value, where))
+    except InvalidSystem as exc:
+        msg = str(exc)
+        raise InvalidSystem(where + msg[msg.index(":"):] if msg.startswith("dt:") else msg) from None
+    return (h, None) if key == "dt" else (None, h)
+
+
+def _in_time_domain(spec, prepared, dt, sample):
+    """The prepared system read with ``dt``, or sampled with a ZOH (and the sampling record)."""
+    from .domain import sample_system
+
+    if dt is None and sample is None:
+        return prepared, None
+    if dt is not None:
+        user = None if prepared.user_system is None else prepared.user_system.in_discrete_time(dt)
+        return dataclasses.replace(prepared, system=prepared.system.in_discrete_time(dt), user_system=user), None
+    sampled, zs = sample_system(prepared.system, sample)
+    user = prepared.user_system
+    if user is not None:
+        if spec.kind == "descriptor":  # sampling changes the coordinates of (6.1): the compression would not carry
+            raise InvalidSystem("sample: KIND descriptor with redundant outputs or unknown inputs cannot be sampled here; "
+                                "sample it yourself (replication.domain.sample_system) and give the result with dt")
+        same = {k: getattr(sampled, k) for k in ("A", "B", "D") if hasattr(sampled, k)}
+        user = dataclasses.replace(user, **same, dt=sampled.dt)
+    return dataclasses.replace(prepared, system=sampled, user_system=user), zs
 
 
 def _input_form(spec, data):
@@ -248,9 +326,27 @@ def _condition_rows(conds) -> list:
     return [{**c.as_dict(), "verdict": c.verdict} for c in conds]
 
 
-def _kind_fields(kind, spec) -> dict:
-    return {"kind": kind, "title": spec.title, "error_definition": spec.error_definition,
-            "equations": spec.equations()}
+def _kind_fields(kind, spec, system=None, sampling=None) -> dict:
+    dt = getattr(system, "dt", None)
+    if dt is None:
+        return {"kind": kind, "title": spec.title, "error_definition": spec.error_definition,
+                "equations": spec.equations()}
+    eqs = spec.discrete_equations()
+    return {"kind": kind, "title": spec.title, "time_domain": _time_domain_fields(system, sampling),
+            "error_definition": eqs[len(spec.observer_equations)], "equations": eqs}
+
+
+def _time_domain_fields(system, sampling) -> dict:
+    """What the output says about time: discrete, its dt, and the ZOH sampling when the tool sampled."""
+    out = {"discrete": True, "dt": system.dt, "description": system.domain.describe(),
+           "equations": "difference equations: v[k+1] is the next sample of v, every other signal is at step k"}
+    if sampling is not None:
+        out["sampling"] = {"method": sampling.method, "dt": sampling.dt, "report": sampling.report(),
+                           "continuous_eigenvalues": list(sampling.eigenvalues),
+                           "mapped_eigenvalues": list(sampling.mapped), "map_error": sampling.map_error,
+                           "pathological": [list(p) for p in sampling.aliased], "Ad": sampling.Ad, "Bd": sampling.Bd,
+                           "sampled_system": dict(system.floats)}
+    return out
 
 
 def _deciding(spec, system, exact, rtol):
@@ -289,8 +385,9 @@ def design_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False,
     opts = dict(opts)
     bound = opts.pop("initial_error_bound", None)
     prepared = opts.pop("prepared", None)
+    sampling = opts.pop("sampling", None)
     rtol = core.check_rtol(opts.get("tol"))
-    head = _kind_fields(kind, spec)
+    head = _kind_fields(kind, spec, system, sampling)
     printed = _condition_rows(_printed_forms(spec, system, exact, rtol)) if printed_forms else None
     notes = {"notes": list(prepared.notes) if prepared is not None else []}
     try:
@@ -323,9 +420,18 @@ def design_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False,
                    "checks": exc.checks, "conditions": None, "printed_forms": printed, "observer": None}
             return Outcome(4, res, f"numerically unreliable: {_one_line(exc)}", "design", spec)
     reach = reaching.reaching_region(d, initial_error_bound=bound)
+    if system.dt is not None:
+        d = dataclasses.replace(d, notes=tuple(d.notes) + (DISCRETE_NOTE,))
     res = {**head, **_design_fields(d, spec, opts, reach)}
     res["printed_forms"] = printed
     return Outcome(0, res, None, "design", spec)
+
+
+#: the note of every discrete-time design (the switching term has no continuous reaching region there)
+DISCRETE_NOTE = ("discrete time: N22 is Schur and Theorem 1's equations hold with the shift for the derivative; the "
+                 "switching term Gamma sgn(e_y) sampled gives a quasi-sliding band, not a sliding surface, and the "
+                 "continuous reaching region is not reported (a discrete reaching law with its proved band: "
+                 "replication.simulate.discrete_sliding)")
 
 
 def _design_fields(d, spec, opts, reach) -> dict:
@@ -350,9 +456,19 @@ def _design_fields(d, spec, opts, reach) -> dict:
             "notes": list(d.notes),
             "stabilisation": {"method": st.method, "solver_status": st.solver_status, "margin": st.margin,
                               "certificate": st.certificate},
-            "verification": {"ok": v.ok, "residual_threshold": v.residual_threshold, "max_real_n22": v.max_real_n22,
-                             "hurwitz_threshold": v.hurwitz_threshold, "pole_errors": list(v.pole_errors)},
+            "verification": _verification_fields(v),
             "conditions": _condition_rows(conds)}
+
+
+def _verification_fields(v) -> dict:
+    out = {"ok": v.ok, "residual_threshold": v.residual_threshold, "max_real_n22": v.max_real_n22,
+           "hurwitz_threshold": v.hurwitz_threshold, "pole_errors": list(v.pole_errors)}
+    if v.schur is None:
+        return out
+    # discrete time: N22 Schur with margin replaces the Hurwitz check (max Re is shown, not checked)
+    del out["hurwitz_threshold"]
+    return {**out, "schur": v.schur.stable, "spectral_radius_n22": 1.0 - v.schur.margin,
+            "schur_threshold": 1.0 - v.schur.threshold}
 
 
 def conditions_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False) -> Outcome:
@@ -374,10 +490,10 @@ def conditions_outcome(kind: str, spec, system, opts: dict, *, exact: bool = Fal
     """
     from .observers import core
     from .observers.partition import partition_L
-    from .observers.stabilisation import DEFAULT_POLES_RULE
+    from .observers.stabilisation import DEFAULT_POLES_RULE, DEFAULT_POLES_RULE_DISCRETE
 
     rtol = core.check_rtol(opts.get("tol"))
-    head = _kind_fields(kind, spec)
+    head = _kind_fields(kind, spec, system, opts.get("sampling"))
     try:
         conds = core.conditions(spec, system, exact=exact, rtol=rtol)
     except NumericallyUnreliable as exc:
@@ -397,7 +513,7 @@ def conditions_outcome(kind: str, spec, system, opts: dict, *, exact: bool = Fal
            "all_hold": all(c.verdict is True for c in deciding), "message": message,
            "r_tilde": part.r_tilde, "n22_size": k,
            "poles_needed": f"{k} (the whole spectrum of N22, fixed modes included)" if k else "none (N22 is empty)",
-           "default_poles": DEFAULT_POLES_RULE,
+           "default_poles": DEFAULT_POLES_RULE if system.dt is None else DEFAULT_POLES_RULE_DISCRETE,
            "conditions": _condition_rows(deciding), "printed_forms": _condition_rows([c for c in conds if not c.decides]),
            "notes": list(opts["prepared"].notes) if opts.get("prepared") is not None else []}
     return Outcome(0, res, None, "conditions", spec)
@@ -534,6 +650,10 @@ def _text(out: Outcome) -> str:
     from .tolerances import RANK_RTOL
 
     lines = [f"{out.command} {r['kind']}: {r['title']}"]
+    td = r.get("time_domain")
+    if td:
+        lines.append(f"Time: {td['description']}; {td['equations']}.")
+        lines += [f"Sampling: {x}" for x in (td.get("sampling") or {}).get("report", [])]
     if out.command == "conditions":
         lines.append(f"Answer: {r['message']}.")
         if r.get("n22_size") is not None:
@@ -561,7 +681,8 @@ def _text(out: Outcome) -> str:
         if not np.allclose(np.asarray(obs["Q"], dtype=float), np.eye(len(obs["Q"]))):
             lines.append(f"  Q = {_fmt_matrix(obs['Q'], rtol)}   (blocks and [e_y; e_1] refer to Q z)")
         k = r["n22_size"]
-        asked = "requested" if r["requested_poles"] is not None else "default (fixed modes kept, movable at -1, -2, ...)"
+        movable = "exp(-dt), exp(-2 dt), ..." if td else "-1, -2, ..."
+        asked = "requested" if r["requested_poles"] is not None else f"default (fixed modes kept, movable at {movable})"
         lines.append(f"N22 ({k}x{k}): eigenvalues {_modes(r['n22_eigenvalues'])}, {asked}; fixed modes "
                      f"{_modes(r['fixed_modes'])}")
         reach = r.get("reaching")

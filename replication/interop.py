@@ -47,12 +47,15 @@ def require_control():
     return control
 
 
-def state_space_matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def state_space_matrices(sys, *, discrete: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(A, B, C, D) of a continuous-time ``control.StateSpace`` as float arrays.
 
     Parameters
     ----------
     sys : control.StateSpace
+    discrete : bool, optional
+        Also accept a discrete-time system (its matrices are those of x[k+1] = A x[k] + B u[k];
+        read its sample time with :func:`sample_time`).
 
     Returns
     -------
@@ -66,12 +69,12 @@ def state_space_matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nd
     TypeError
         ``sys`` is not a ``control.StateSpace``.
     InvalidSystem
-        ``sys`` is discrete-time, or has non-finite entries.
+        ``sys`` is discrete-time (unless ``discrete``), or has non-finite entries.
     """
     control = require_control()
     if not isinstance(sys, control.StateSpace):
         raise TypeError(f"state_space_matrices: expected a control.StateSpace, got {type(sys).__name__}")
-    if control.isdtime(sys, strict=True):
+    if not discrete and control.isdtime(sys, strict=True):
         raise InvalidSystem(f"state_space_matrices: the thesis' observers are continuous-time ((2.1)); "
                             f"this system has sampling time dt = {sys.dt}")
     n, m, p = sys.nstates, sys.ninputs, sys.noutputs
@@ -84,8 +87,38 @@ def state_space_matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nd
     return tuple(out)
 
 
+def sample_time(sys) -> float | None:
+    """The sample time of a python-control or scipy.signal system as the suite reads it: None
+    for continuous time (python-control's dt = 0, scipy's dt None), h for dt = h > 0.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or scipy.signal system
+
+    Returns
+    -------
+    float or None
+
+    Raises
+    ------
+    InvalidSystem
+        python-control's ``dt=True`` (discrete with unspecified sample time: no h for the
+        default spectrum or for sampling), or a sample time that is not positive and finite.
+    """
+    from .domain import check_dt
+
+    dt = getattr(sys, "dt", None)
+    if dt is None or (dt == 0 and not isinstance(dt, bool)):
+        return None
+    try:
+        return check_dt(dt)
+    except InvalidSystem:
+        raise InvalidSystem(f"from_statespace: the system's sample time dt = {dt!r} is not a positive finite number "
+                            "(python-control's dt=True, 'unspecified', gives no h): build it with dt = h") from None
+
+
 def to_statespace(A, B, C, D=None, **kwargs):
-    """A continuous-time ``control.StateSpace`` from matrices.
+    """A continuous-time ``control.StateSpace`` from matrices (discrete-time with ``dt`` = h).
 
     Parameters
     ----------
@@ -96,7 +129,7 @@ def to_statespace(A, B, C, D=None, **kwargs):
         Zero when omitted.
     **kwargs
         Passed to ``control.ss`` (e.g. ``inputs``, ``outputs``, ``states``, ``name``);
-        ``dt`` is not accepted (continuous time only).
+        ``dt`` = h > 0 (or None: continuous) for the observer of a discrete-time design.
 
     Returns
     -------
@@ -107,12 +140,15 @@ def to_statespace(A, B, C, D=None, **kwargs):
     ImportError
         python-control is not installed.
     InvalidSystem
-        Bad shapes or non-finite entries, or a ``dt`` argument.
+        Bad shapes or non-finite entries, or a ``dt`` that is not a positive finite number.
     """
+    from .domain import check_dt
+
     control = require_control()
-    if "dt" in kwargs:
-        raise InvalidSystem("to_statespace: only continuous-time systems are built (the thesis' observers are "
-                            "continuous-time, (2.1)); do not pass dt")
+    if kwargs.get("dt") is None:
+        kwargs.pop("dt", None)
+    else:
+        kwargs["dt"] = check_dt(kwargs["dt"])
     A = linalg.as_float_matrix(A, "A")
     n = A.shape[0]
     if A.shape != (n, n):
@@ -168,7 +204,7 @@ def observer_statespace(d, name: str = "observer"):
     inputs = [x for c, w in zip(chans, widths) for x in signal_names(c, w)]
     p = A.shape[0]
     return to_statespace(A, B, C, D, inputs=inputs, outputs=signal_names("zhat", p), states=signal_names("xi", p),
-                         name=name)
+                         name=name, dt=getattr(d.system, "dt", None))
 
 
 def observer_nlsys(d, name: str = "observer"):
@@ -229,16 +265,16 @@ def observer_nlsys(d, name: str = "observer"):
 
 
 def _plant_matrices(sys):
-    """(A, B, C, D, input names) of a control.StateSpace or a scipy.signal state-space system."""
+    """(A, B, C, D, input names, sample time or None) of a control.StateSpace or a scipy.signal
+    state-space system."""
     if hasattr(sys, "nstates") and hasattr(sys, "input_labels"):  # python-control
-        A, B, C, D = state_space_matrices(sys)
-        return A, B, C, D, list(sys.input_labels)
+        dt = sample_time(sys)
+        A, B, C, D = state_space_matrices(sys, discrete=True)
+        return A, B, C, D, list(sys.input_labels), dt
     if all(hasattr(sys, k) for k in ("A", "B", "C", "D")) and type(sys).__module__.startswith("scipy.signal"):
-        if getattr(sys, "dt", None) is not None:
-            raise InvalidSystem(f"from_statespace: the thesis' observers are continuous-time ((2.1)); this system has "
-                                f"sampling time dt = {sys.dt}")
+        dt = sample_time(sys)
         mats = [linalg.as_float_matrix(np.atleast_2d(getattr(sys, k)), k) for k in ("A", "B", "C", "D")]
-        return (*mats, [f"u[{i}]" for i in range(mats[1].shape[1])])
+        return (*mats, [f"u[{i}]" for i in range(mats[1].shape[1])], dt)
     raise TypeError(f"from_statespace: expected a control.StateSpace or a scipy.signal state-space system, got "
                     f"{type(sys).__name__}")
 
@@ -255,6 +291,10 @@ def from_statespace(sys, L, kind: str, *, unknown_inputs=(), gamma=None):
       unknown columns of the plant's D (a known input may not feed through);
     * ``neutral`` has delays, which a state-space system cannot carry.
 
+    A discrete-time plant (python-control's dt = h > 0, or a scipy.signal ``dlti``) gives the
+    discrete-time system with that ``dt`` (x[k+1] = A x[k] + …), which the design core designs
+    with N22 Schur.
+
     Parameters
     ----------
     sys : control.StateSpace or scipy.signal.StateSpace / lti
@@ -268,17 +308,25 @@ def from_statespace(sys, L, kind: str, *, unknown_inputs=(), gamma=None):
     Returns
     -------
     LinearSystem, UnknownInputSystem, LipschitzSystem or DescriptorSystem
+        With ``dt`` set for a discrete-time plant.
 
     Raises
     ------
     InvalidSystem
-        A kind the plant cannot be, feedthrough the kind does not allow, unknown names.
+        A kind the plant cannot be, feedthrough the kind does not allow, unknown names, or a
+        discrete plant without a numeric sample time (python-control's dt=True).
     TypeError
         ``sys`` is not a state-space system.
     """
+    A, B, C, D, names, dt = _plant_matrices(sys)
+    system = _system_of_kind(A, B, C, D, names, L, kind, unknown_inputs, gamma)
+    return system if dt is None else system.in_discrete_time(dt)
+
+
+def _system_of_kind(A, B, C, D, names, L, kind, unknown_inputs, gamma):
+    """The validated system of ``kind`` from a plant's matrices (:func:`from_statespace`)."""
     from . import systems
 
-    A, B, C, D, names = _plant_matrices(sys)
     idx = [names.index(k) if isinstance(k, str) and k in names else k for k in unknown_inputs]
     bad = [k for k in idx if not isinstance(k, (int, np.integer)) or not 0 <= int(k) < B.shape[1]]
     if bad:

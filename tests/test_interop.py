@@ -41,8 +41,10 @@ def test_bad_input_is_refused_clearly():
         interop.state_space_matrices(control.tf([1], [1, 1]))
     with pytest.raises(InvalidSystem, match="continuous-time"):
         interop.state_space_matrices(control.ss([[0.5]], [[1]], [[1]], [[0]], dt=0.1))
-    with pytest.raises(InvalidSystem, match="dt"):
-        interop.to_statespace([[0.0]], [[1.0]], [[1.0]], dt=0.1)
+    for dt in (-0.1, 0.0, True, float("inf")):  # discrete time needs a sample time h > 0 (issue 21)
+        with pytest.raises(InvalidSystem, match="dt"):
+            interop.to_statespace([[0.0]], [[1.0]], [[1.0]], dt=dt)
+    assert interop.to_statespace([[0.0]], [[1.0]], [[1.0]], dt=0.1).dt == 0.1
     with pytest.raises(InvalidSystem, match="NaN"):
         interop.to_statespace([[np.nan]], [[1.0]], [[1.0]])
     with pytest.raises(InvalidSystem, match="D must be"):
