@@ -65,6 +65,21 @@ class DirectSolution:
             return True
         return bool(float(self.N0[r_tilde:, r_tilde:][0, 0]) < -DIRECT_RTOL * self.scale)
 
+    def schur_n22_exists(self, r_tilde: int) -> bool | None:
+        """:meth:`hurwitz_n22_exists` with the discrete region: an attainable N22 inside the
+        open unit disk.  For p − r̃ = 1 the attainable N22 form an affine line (or a point),
+        which meets the disk iff it moves or its fixed value has modulus < 1."""
+        k = self.N0.shape[0] - r_tilde
+        if not self.solvable:
+            return False
+        if k == 0:
+            return True
+        if k > 1:
+            return None
+        if any(np.max(np.abs(B)) > DIRECT_RTOL * self.scale for B in self.N22_directions):
+            return True
+        return bool(abs(float(self.N0[r_tilde:, r_tilde:][0, 0])) < 1 - DIRECT_RTOL * self.scale)
+
 
 def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], r_tilde: int) -> DirectSolution:
     """Solve Σ_j X_{u_j} Y_j = R for each equation (list of (terms, R)), terms = [(name, Y)].

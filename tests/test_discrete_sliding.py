@@ -140,16 +140,6 @@ def planted_unknown_input(draw):
         reject()
 
 
-def schur_n22_exists(sol, rt: int) -> bool:
-    """The direct oracle with the discrete region, p − r̃ = 1: the attainable N22 form an affine
-    line; it meets the open unit disk iff it moves or its fixed value has modulus < 1."""
-    if not sol.solvable:
-        return False
-    if any(np.max(np.abs(B)) > 1e-9 * sol.scale for B in sol.N22_directions):
-        return True
-    return abs(float(sol.N0[rt:, rt:][0, 0])) < 1
-
-
 @given(planted_unknown_input())
 def test_discrete_designs_agree_with_the_direct_oracle(pl):
     s = pl.system
@@ -160,9 +150,9 @@ def test_discrete_designs_agree_with_the_direct_oracle(pl):
     try:
         dd = discrete.design(SPECS["unknown-input"], s, dom)
     except ObserverDoesNotExist:
-        assert not schur_n22_exists(sol, pl.r_tilde)
+        assert sol.schur_n22_exists(pl.r_tilde) is False  # the direct oracle with the discrete region
         return
-    assert schur_n22_exists(sol, pl.r_tilde)
+    assert sol.schur_n22_exists(pl.r_tilde) is True
     d = dd.design
     # Theorem 1's equations recomputed here (not by residuals()): P A − N P − J C, P D, H − P B
     P = s.L - d.E @ s.C
