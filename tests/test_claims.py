@@ -56,6 +56,16 @@ def test_every_non_reproduced_verdict_has_a_note(ch3, ch6_chapter):
             assert v.note and v.note.strip(), v.id
 
 
+def test_figures_of_chapters_3_and_6_are_drawn_readable(ch3, ch6_chapter, tmp_path):
+    """Figs. 3.1 and 6.1 and the full-plant figures: ``style.save`` refuses an unreadable figure."""
+    from replication import figures
+
+    for res in (ch3[0], ch6_chapter["result"]):
+        for f in res.figures:
+            figures.make(f.name, res, tmp_path)
+            assert (tmp_path / "figures" / "svg" / f"{f.name}.svg").stat().st_size > 1000
+
+
 @pytest.mark.slow
 def test_every_claim_of_every_chapter_is_recomputed():
     """Every chapter run as ``replicate`` runs it (each in its own process) gives every entry of its
