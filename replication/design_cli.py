@@ -444,7 +444,7 @@ def _design_fields(d, spec, opts, reach) -> dict:
     message = ("an observer exists: designed and verified" if certified else
                "an observer (5.2) was designed with the given Z2; the LMI of Condition C was not checked")
     return {"exists": True, "certified": certified, "message": message,
-            "observer": obs, "legend": spec.legend(obs),
+            "observer": obs, "legend": _legend(spec, obs, d.system),
             "residuals": d.residuals(), "relative_residuals": d.relative_residuals(),
             "r_tilde": d.r_tilde, "n22_size": p - d.r_tilde,
             "n22_eigenvalues": [complex(z) for z in d.n22_eigenvalues],
@@ -458,6 +458,14 @@ def _design_fields(d, spec, opts, reach) -> dict:
                               "certificate": st.certificate},
             "verification": _verification_fields(v),
             "conditions": _condition_rows(conds)}
+
+
+def _legend(spec, obs, system) -> dict:
+    """The legend of the returned matrices; in discrete time N22 (and Darouach's N) is Schur."""
+    legend = spec.legend(obs)
+    if getattr(system, "dt", None) is None:
+        return legend
+    return {k: {f: t.replace("Hurwitz", "Schur") for f, t in v.items()} for k, v in legend.items()}
 
 
 def _verification_fields(v) -> dict:

@@ -620,10 +620,14 @@ def compare(system, setup: Setup, *, scenarios=SCENARIOS) -> Comparison:
     Raises
     ------
     InvalidSystem
-        A system of no known KIND, or a Lipschitz system without f.
+        A system of no known KIND, a Lipschitz system without f, or a discrete-time system
+        (the evaluation simulates continuous plants and observers).
     ObserverDoesNotExist
         The SMFO itself does not exist (the baselines may be missing: see ``missing``).
     """
+    if getattr(system, "dt", None) is not None:
+        raise InvalidSystem("compare: the evaluation simulates continuous time; give the continuous system (a "
+                            "discrete design of its ZOH model is compared in replication.simulate.sampled_data)")
     kind = kind_of(system)
     if kind == "lipschitz" and system.f is None:
         raise InvalidSystem("compare: a LipschitzSystem needs its nonlinearity f to be simulated")

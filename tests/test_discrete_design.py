@@ -187,6 +187,7 @@ def test_sampled_pmsm_satisfies_chapter_4_with_the_sampled_matrices(tmp_path, h)
     n22 = (obs["Q"] @ obs["N"] @ obs["Q"].T)[rt:, rt:]
     assert np.max(np.abs(np.linalg.eigvals(n22))) < 1
     assert out["verification"]["schur"] is True and out["verification"]["spectral_radius_n22"] < 1
+    assert "Hurwitz" not in json.dumps(out["legend"]) and "Schur" in out["legend"]["Z2"]["role"]
     # the default spectrum is the ZOH image of the continuous default
     assert np.allclose(sorted(np.abs(np.linalg.eigvals(n22))), sorted(np.exp(-np.arange(1, len(n22) + 1) * h)))
 
@@ -230,6 +231,15 @@ def test_continuous_output_has_no_time_domain_key(tmp_path):
     _, sysj = _pmsm_json()
     out = json.loads(run("design", "unknown-input", "--system", write(tmp_path, sysj)).stdout)
     assert "time_domain" not in out and "schur" not in out["verification"]
+    assert "Hurwitz" in out["legend"]["Z2"]["role"]
+
+
+def test_the_evaluation_refuses_a_discrete_system():
+    from replication import evaluation
+    from replication.examples import ch4_design
+
+    with pytest.raises(InvalidSystem, match="continuous time"):
+        evaluation.compare(sample_system(ch4_design.system(), 0.5)[0], None)
 
 
 # ------------------------------------------------------------------ bad input
