@@ -54,21 +54,16 @@ class DirectSolution:
 
     def hurwitz_n22_exists(self, r_tilde: int) -> bool | None:
         """True/False when p − r̃ = 1 (decided directly), None otherwise."""
-        k = self.N0.shape[0] - r_tilde
-        if not self.solvable:
-            return False
-        if k == 0:
-            return True
-        if k > 1:
-            return None
-        if any(np.max(np.abs(B)) > DIRECT_RTOL * self.scale for B in self.N22_directions):
-            return True
-        return bool(float(self.N0[r_tilde:, r_tilde:][0, 0]) < -DIRECT_RTOL * self.scale)
+        return self._n22_exists(r_tilde, lambda v: v < -DIRECT_RTOL * self.scale)
 
     def schur_n22_exists(self, r_tilde: int) -> bool | None:
         """:meth:`hurwitz_n22_exists` with the discrete region: an attainable N22 inside the
         open unit disk.  For p − r̃ = 1 the attainable N22 form an affine line (or a point),
         which meets the disk iff it moves or its fixed value has modulus < 1."""
+        return self._n22_exists(r_tilde, lambda v: abs(v) < 1 - DIRECT_RTOL * self.scale)
+
+    def _n22_exists(self, r_tilde: int, stable_fixed) -> bool | None:
+        """p − r̃ = 1: a moving scalar N22 takes every value; a fixed one is judged by ``stable_fixed``."""
         k = self.N0.shape[0] - r_tilde
         if not self.solvable:
             return False
@@ -78,7 +73,7 @@ class DirectSolution:
             return None
         if any(np.max(np.abs(B)) > DIRECT_RTOL * self.scale for B in self.N22_directions):
             return True
-        return bool(abs(float(self.N0[r_tilde:, r_tilde:][0, 0])) < 1 - DIRECT_RTOL * self.scale)
+        return bool(stable_fixed(float(self.N0[r_tilde:, r_tilde:][0, 0])))
 
 
 def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], r_tilde: int) -> DirectSolution:

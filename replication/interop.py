@@ -212,7 +212,8 @@ def observer_nlsys(d, name: str = "observer"):
 
     ξ' = N ξ + J y + H u (+ P f([y; ẑ], u) in Ch. 5) + Γ sgn(e_y), ẑ = ξ + (M or E) y, with
     e_y = :meth:`ObserverDesign.sliding_variable` (ẑ, y): inputs ``y[i]``, ``u[i]``, output
-    ``zhat[i]``, state ``xi[i]``.  sgn is discontinuous: an adaptive integrator meets the
+    ``zhat[i]``, state ``xi[i]``; for a discrete-time design a discrete system with its ``dt``
+    (ξ[k+1] = N ξ[k] + …).  sgn is discontinuous: an adaptive integrator meets the
     sliding surface with small steps (use the package's own ``simulate.sliding`` for long or
     stiff runs).
 
@@ -260,8 +261,10 @@ def observer_nlsys(d, name: str = "observer"):
     def output(t, xi, v, params):
         return zhat(xi, v[:r])
 
+    dt = getattr(d.system, "dt", None)  # discrete time: update() is then xi[k+1], the observer's difference equation
     return control.nlsys(update, output, inputs=signal_names("y", r) + signal_names("u", m),
-                         outputs=signal_names("zhat", p), states=signal_names("xi", p), name=name)
+                         outputs=signal_names("zhat", p), states=signal_names("xi", p), name=name,
+                         **({} if dt is None else {"dt": dt}))
 
 
 def _plant_matrices(sys):

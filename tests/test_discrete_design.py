@@ -309,6 +309,10 @@ def test_discrete_statespace_gives_a_discrete_system_and_observer():
     d = core.design(SPECS["unknown-input"], got)
     obs = d.to_statespace()
     assert obs.dt == 0.5 and np.max(np.abs(d.n22_eigenvalues)) < 1
+    nl = d.to_nlsys()  # the whole observer as a discrete system: update() is xi[k+1]
+    xi, y, u = np.array([0.1, -0.2]), np.array([0.3, 0.4]), np.array([1.0, -1.0])
+    want = d.N @ xi + d.J @ y + d.H @ u + d.Gamma @ np.sign(d.sliding_variable(xi + d.E @ y, y))
+    assert nl.dt == 0.5 and np.allclose(nl.dynamics(0, xi, np.concatenate([y, u])), want, rtol=1e-12)
     with pytest.raises(InvalidSystem, match="dt=True"):
         interop.from_statespace(control.ss(ds.A, ds.B, ds.C, 0, dt=True), s.L, "darouach")
     assert interop.from_statespace(control.ss(s.A, s.B, s.C, 0), s.L, "darouach").dt is None
