@@ -169,8 +169,12 @@ def test_figures_draw_headless(result, tmp_path):
 
 
 def check_ch4_claim_rows(rows) -> None:
-    """The ch4 rows of ``claims``: one per claim in file order, the readings inside each row."""
-    assert [r["id"] for r in rows] == [c.id for c in claims.load("ch4")]
+    """The ch4 rows of ``claims``: one per claim in file order, the readings inside each row, then (when
+    the symbolic steps were run, as by the CLI) the chapter's derivation steps, ``ch4.proof.*``."""
+    own = [c.id for c in claims.load("ch4")]
+    ids = [r["id"] for r in rows]
+    assert ids[:len(own)] == own
+    assert all(i.startswith("ch4.proof.") for i in ids[len(own):]) and len(set(ids)) == len(ids)
     by = {r["id"]: r for r in rows}
     rise = by["ch4.current_rise_time"]
     assert rise["verdict"] == "DIFFERS" and rise["differs_kind"] == "reading-dependent"
