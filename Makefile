@@ -75,7 +75,7 @@ install-check:
 	$(PYTHON) -m venv "$$d/venv" && \
 	"$$d/venv/bin/python" -m pip install --quiet --disable-pip-version-check -c constraints.txt . && \
 	cd "$$d" && "$$d/venv/bin/python" -m replication replicate --out "$$d/out" 2>"$$d/log" && \
-	test -s "$$d/out/REPORT.md" && ls "$$d/out/figures/pdf/"*.pdf >/dev/null && \
+	test -s "$$d/out/REPORT.md" && test -s "$$d/out/report/ch4.md" && ls "$$d/out/figures/pdf/"*.pdf >/dev/null && \
 	"$$d/venv/bin/python" -c "import replication, sys; sys.exit(0 if 'site-packages' in replication.__file__ else 1)" && \
 	echo "install-check: pip install . and replicate --out from another directory: OK"
 

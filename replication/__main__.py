@@ -196,8 +196,10 @@ def cmd_replicate(args) -> int:
         t0 = time.perf_counter()
         from .campaign_report import load_campaign
 
-        write_text(out_root / "REPORT.md", report.render(chapters, steps, campaign=load_campaign(out_root)))
-        progress("report: REPORT.md written", time.perf_counter() - t0)
+        pages = report.render_pages(chapters, steps, campaign=load_campaign(out_root))
+        for rel, text in pages.items():  # REPORT.md and report/*.md
+            write_text(out_root / rel, text)
+        progress(f"report: REPORT.md and {len(pages) - 1} pages in report/ written", time.perf_counter() - t0)
     progress(f"replicate: done ({jobs} worker process{'es' if jobs > 1 else ''})", time.perf_counter() - t_all)
     return 0
 

@@ -68,7 +68,7 @@ def campaign_section(campaign: dict | None) -> list[str]:
           f"comparisons, {len(bad)} statement(s) with a disagreement. *Undecided* counts systems on which a side "
           "could not be decided (reliably in floating point, or by the construction: see the statement); they are not "
           "among the comparisons. Disagreements on a statement *as printed* are findings about the thesis (its "
-          "claims in the chapters above show the counterexamples); any other disagreement would be a bug of this "
+          "claims on the chapters' pages show the counterexamples); any other disagreement would be a bug of this "
           "code.", ""]
     L += _claims_table(claims) + ["", "What was drawn (so that an empty case is visible):", ""]
     return L + _distribution_table(campaign["drawn"]) + [""]

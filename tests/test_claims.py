@@ -120,23 +120,26 @@ def test_report_is_deterministic(ch3):
     from replication import report
 
     res, ver = ch3
-    a = report.render([{"result": res, "verdicts": ver}], None)
-    b = report.render([{"result": res, "verdicts": ver}], None)
-    assert a == b and "/work/" not in a and "REPRODUCED" in a
+    a = report.render_pages([{"result": res, "verdicts": ver}], None)
+    b = report.render_pages([{"result": res, "verdicts": ver}], None)
+    assert a == b and not any("/work/" in t for t in a.values()) and "REPRODUCED" in a["REPORT.md"]
 
 
 def test_report_refuses_unresolved_references(ch3):
-    """Every link resolves to an anchor and every id mentioned in prose exists."""
+    """Every link resolves to an anchor of the page it names and every id mentioned in prose exists."""
     from replication import report
 
     res, ver = ch3
-    text = report.render([{"result": res, "verdicts": ver}], None)  # passes its own check
+    pages = report.render_pages([{"result": res, "verdicts": ver}], None)  # passes its own check
     known = report.known_ids(report.all_verdicts([{"result": res, "verdicts": ver}], None), [res])
-    report.check_references(text, known)
+    report.check_references(pages, known)
     with pytest.raises(ValueError, match="ch3.no_such_claim"):
-        report.check_references(text + "\nsee ch3.no_such_claim", known)
+        report.check_references({**pages, "report/ch3.md": pages["report/ch3.md"] + "\nsee ch3.no_such_claim"}, known)
     with pytest.raises(ValueError, match="missing anchors"):
-        report.check_references(text + "\n[x](#c-nowhere)", known)
+        report.check_references({**pages, "REPORT.md": pages["REPORT.md"] + "\n[x](#c-nowhere)"}, known)
+    with pytest.raises(ValueError, match="missing anchors"):  # an anchor of another page
+        report.check_references({**pages, "REPORT.md": pages["REPORT.md"] + "\n[x](report/ch4.md#c-ch3-p-row)"},
+                                known)
 
 
 # ---------------------------------------------------------------- every branch of the verdict rules

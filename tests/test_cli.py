@@ -353,14 +353,14 @@ def test_explicit_Z2_is_honoured_and_checked(tmp_path):
 
 @pytest.mark.slow
 def test_replicate_output_does_not_depend_on_the_number_of_workers(tmp_path):
-    """Chapters and symbolic checks run in worker processes; the report must be the same bytes."""
+    """Chapters and symbolic checks run in worker processes; the report's pages must be the same bytes."""
     outs = []
     for jobs in ("1", "2"):
         d = tmp_path / f"jobs{jobs}"
         p = run_process("replicate", "--only", "ch2_comparison,ch3", "--stage", "report", "--out", str(d), "--jobs", jobs)
         assert p.returncode == 0, p.stderr
-        outs.append((d / "REPORT.md").read_bytes())
-    assert outs[0] == outs[1]
+        outs.append({p.relative_to(d).as_posix(): p.read_bytes() for p in [d / "REPORT.md", *sorted(d.glob("report/*.md"))]})
+    assert outs[0] == outs[1] and "report/ch3.md" in outs[0]
 
 
 @pytest.mark.slow

@@ -123,8 +123,12 @@ class PrintedClaim:
     erratum_kind : str, optional
         typo | proof gap | false statement | data error: what kind of error it is if the
         verdict is ERRATUM (a judgement recorded once, with the transcription).
-    headline : bool
-        A finding for the first screen of the report.
+    headline : bool or str
+        A finding for the first screen of the report: the sentence it is stated in there (one
+        whole sentence of at most about 300 characters; ``true`` alone is not enough).
+    short : str, optional
+        The statement written for a table cell where the printed text is long (the full printed
+        text stays in the evidence; a cell never holds a cut piece of it).
     derived_from : tuple of str
         For a summary statement (Chapter 7): the claims it summarises; see :func:`derive`.
     readings : tuple of str
@@ -139,9 +143,10 @@ class PrintedClaim:
     statement: str = ""
     tol: float | None = None
     erratum_kind: ErratumKind | None = None
-    headline: bool = False
+    headline: bool | str = False
     derived_from: tuple[str, ...] = ()
     readings: tuple[str, ...] = ()
+    short: str | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "derived_from", tuple(self.derived_from))
@@ -420,7 +425,7 @@ class Verdict:
     depends_on: tuple[str, ...] = ()
     kind: str = "number"
     erratum_kind: str | None = None
-    headline: bool = False
+    headline: bool | str = False
     evidence: str | None = None
     correction: str | None = None
     value: object = field(default=None, repr=False)
@@ -430,6 +435,7 @@ class Verdict:
     choices: str | None = None
     derived_from: tuple[str, ...] = ()
     witness: dict | None = field(default=None, repr=False)
+    short: str | None = None
 
     @property
     def counted(self) -> bool:
@@ -506,7 +512,8 @@ def _decide_one(claim: PrintedClaim, rc: Recomputed) -> Verdict:
     return Verdict(claim.id, claim.where, claim.printed, shown, verdict, note, claim.statement, rc.depends_on,
                    category(claim.kind), kind if verdict == ERRATUM else None, claim.headline,
                    rc.evidence, rc.correction, value, differs_kind, (), tuple(rc.checked_by),
-                   rc.choices.summary() if rc.choices else None, claim.derived_from, rc.witness)
+                   rc.choices.summary() if rc.choices else None, claim.derived_from, rc.witness,
+                   short=claim.short)
 
 
 def _choice_rule(verdict: str, why: str, rc: Recomputed) -> tuple[str, str, str | None]:
@@ -543,7 +550,8 @@ def _decide_readings(claim: PrintedClaim, rc: Recomputed) -> Verdict:
     return Verdict(claim.id, claim.where, claim.printed, shown, verdict, note, claim.statement, rc.depends_on,
                    category(claim.kind), kind, claim.headline, _readings_evidence(each),
                    first.correction if len(verdicts) == 1 else None, None, differs, outs,
-                   tuple(dict.fromkeys(c for v in each.values() for c in v.checked_by)), None, claim.derived_from)
+                   tuple(dict.fromkeys(c for v in each.values() for c in v.checked_by)), None, claim.derived_from,
+                   short=claim.short)
 
 
 def _label(verdict: str, kind: str | None) -> str:

@@ -69,7 +69,8 @@ def derivation_verdicts(steps) -> dict[str, list]:
         if st["status"] in ("verified after correction", "fails") and "erratum_kind" not in j:
             raise KeyError(f"derivations.toml: no erratum_kind for step {st['id']} ({st['status']})")
         claim = PrintedClaim(claim_id(st["id"]), st["labels"], "holds", "derivation", st["title"],
-                             erratum_kind=j.get("erratum_kind"), headline=bool(j.get("headline", False)))
+                             erratum_kind=j.get("erratum_kind"), headline=j.get("headline", False),
+                             short=j.get("short"))
         rc = _recomputed(st)
         if "agrees_with" in j:  # the audit view: the symbolic step and the numerical claim that agrees with it
             rc.checked_by = (f"sympy re-derivation of the step ({j['module']})",
