@@ -164,6 +164,17 @@ def _ch6_theorem2(w):
         partition_L(s.L, s.C).r_tilde) is False
 
 
+def test_the_extra_row_of_6_24_is_rechecked(verdicts):
+    """(6.24)'s extra row [L2 0] is a typo (ch6.equiv_6_24_6_52), and Theorem 2 is reading-dependent through it
+    (ch6.thm2_iff): both rest on a counterexample to the printed condition, re-checked here all the same."""
+    v = verdicts["ch6.equiv_6_24_6_52"]
+    assert v.verdict == claims.ERRATUM and v.erratum_kind == "typo" and v.witness
+    _ch6_theorem2(v.witness)
+    t = verdicts["ch6.thm2_iff"]
+    assert t.verdict == claims.DIFFERS and {o.reading: o.verdict for o in t.readings} == {
+        "ch6.reading.thm2_solvability": claims.REPRODUCED, "ch6.reading.thm2_hurwitz": claims.ERRATUM}
+
+
 def _ch6_corollary(printed):
     def check(w):
         """The printed corollary says no observer; the design exists and verifies itself."""
@@ -222,8 +233,6 @@ RECHECKS = {
     "ch5.thm1_necessity": _ch5_necessity,
     "ch5.thm2": _ch5_thm2,
     "ch5.lmi_printed_sufficient": _printed_lmi,
-    "ch6.equiv_6_24_6_52": _ch6_theorem2,
-    "ch6.thm2_iff": _ch6_theorem2,
     "ch6.cor1": _ch6_corollary("corollary1_printed"),
     "ch6.cor2": _ch6_corollary("corollary2_printed"),
     "appb.observer_requires_minimality": _appb_observer,

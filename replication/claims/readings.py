@@ -55,6 +55,9 @@ QUESTIONS = {
                  "the machine (4.53) or the design model (4.57a) with its D?",
     "n22_hurwitz": "\"N22 is Hurwitz (stable) iff ...\": N22 = F22 − Z2 G2 is a function of the free Z2; does the "
                    "statement speak of N22 for whichever Z2 is in hand, or of an N22 that some Z2 achieves?",
+    "ch6.thm2_scope": "Theorem 2 of §6.3 (\"(6.16)-(6.18) are completely solvable iff (6.23), (6.24)\"): does it state "
+                      "solvability only, as printed, or solvability while ensuring N22 Hurwitz (6.15), as its Ch. 3 "
+                      "twin and its proof have it?",
 }
 
 _N22_WORDING = r"N22 is (?:Hurwitz|stable),? (?:iff|if and only if)"
@@ -84,6 +87,15 @@ READINGS = {r.id: r for r in (
             "Charitably: some Z2 makes N22 = F22 − Z2 G2 Hurwitz iff the condition holds.",
             "The Design Algorithms (step 3: 'otherwise N22 cannot be made Hurwitz') and §4.4.4 ('N22 can be made "
             "Hurwitz') use this meaning.", _N22_WORDING),
+    Reading("ch6.reading.thm2_solvability", "ch6.thm2_scope", "solvability only (as printed)",
+            "Literally: (6.16)-(6.18) have a solution (N, P, J, H, M, any N22) iff (6.23) and (6.24) hold.",
+            "Theorem 2 of Ch. 6 is printed without the clause 'while ensuring (6.15)'; Remark 1 before it announces "
+            "conditions 'for the solvability of matrix Equations (6.16)-(6.18)'; step 3 of the Design Algorithm "
+            "checks the detectability of (F22, G2) separately."),
+    Reading("ch6.reading.thm2_hurwitz", "ch6.thm2_scope", "solvable with N22 Hurwitz",
+            "As the proof uses it: (6.16)-(6.18) have a solution with N22 Hurwitz (6.15) iff (6.23) and (6.24) hold.",
+            "Its Ch. 3 twin carries 'while ensuring (3.15)'; the proof says Condition 2 'provides the necessary and "
+            "sufficient condition for matrix N22 to be Hurwitz'."),
 )}
 
 

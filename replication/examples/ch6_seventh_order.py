@@ -83,7 +83,7 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
     the solvability / detectability the algorithm needs and a direct vectorized solution."""
     rng = np.random.default_rng(seed)
     tally = {"systems": 0, "observer exists": 0, "no observer": 0}
-    bad = {"equiv_1": [], "equiv_1_derived": [], "equiv_2": [], "equiv_2_corrected": [], "iff": []}
+    bad = {"equiv_1": [], "equiv_1_derived": [], "equiv_2": [], "equiv_2_corrected": [], "iff": [], "iff_literal": []}
     while tally["systems"] < count:
         N = int(rng.integers(2, 6))
         n = int(rng.integers(1, N + 1))
@@ -107,6 +107,8 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
                 bad["equiv_2"].append(s)
             if c["(6.24) corrected"] != c["(6.52)"]:
                 bad["equiv_2_corrected"].append(s)
+        if (c["(6.23)"] and c["(6.24)"]) != dd.solvable:  # Theorem 2 as printed: solvability only
+            bad["iff_literal"].append(s)
         hur = dd.hurwitz_n22_exists(rt)
         if hur is not None and (c["(6.23)"] and c["(6.24)"]) != hur:
             bad["iff"].append(s)
@@ -265,21 +267,38 @@ def theorem_claims(conds) -> dict[str, Recomputed]:
               "row removes s, so its rank does not depend on s and the condition is equivalent to (6.23): it does not "
               "test detectability. Without that row (the corrected (6.24), as in (3.25)) it agrees with (6.52) on all "
               f"random systems ({len(b['equiv_2_corrected'])} disagreements). The design uses the corrected form."))
+    rc["ch6.thm2_iff"] = Recomputed.by_reading({
+        "ch6.reading.thm2_solvability": _thm2_solvability(camp),
+        "ch6.reading.thm2_hurwitz": _thm2_hurwitz(camp, std_text, checks, std)})
+    return rc
+
+
+def _thm2_solvability(camp: dict) -> Recomputed:
+    """Theorem 2 read as printed: (6.23) and (6.24) against a direct solution of (6.16)-(6.18), any N22."""
+    b, n = camp["bad"], camp["tally"]["systems"]
+    return Recomputed(
+        not b["iff_literal"],
+        display=f"(6.23) and (6.24) as printed against a direct vectorized solution of (6.16)-(6.18): "
+                f"{len(b['iff_literal'])} disagreement(s) on {n} random systems",
+        counterexample=_describe_cex(_smallest(b["iff_literal"])[0]) if b["iff_literal"] else None,
+        note="(6.24) as printed is equivalent to (6.23) (see ch6.equiv_6_24_6_52), which is the solvability "
+             "condition; solvability is decided independently by replication.direct.")
+
+
+def _thm2_hurwitz(camp: dict, std_text: str, checks: tuple, std: dict) -> Recomputed:
+    """Theorem 2 read with N22 Hurwitz (6.15), as its proof uses it, against a direct solution."""
+    b, n = camp["bad"], camp["tally"]["systems"]
     cex3 = _smallest(b["iff"])
-    rc["ch6.thm2_iff"] = Recomputed(
+    return Recomputed(
         not b["iff"], display=f"{len(b['iff'])} random systems (p - r~ = 1) where (6.23) and (6.24) hold but no Hurwitz N22 exists"
         if b["iff"] else "printed conditions agree with a direct solution on all random systems",
         counterexample=(std_text + _describe_cex(cex3[0])) if cex3 and checks else None, checked_by=checks,
         witness=_system_witness(std["system"]),
-        note="Theorem 2 of Ch. 6 is printed without the clause 'while ensuring (6.15)' of its Ch. 3 twin; read "
-             "literally (solvability only) it is true, because (6.24) as printed is equivalent to (6.23), which is the "
-             "solvability condition. It is tested as the proof and step 2 of the Design Algorithm use it: Condition 2 "
-             "'provides the necessary and sufficient condition for matrix N22 to be Hurwitz'. Existence checked "
-             "independently by a direct vectorized solution of (6.16)-(6.18) (replication.direct), whose attainable "
-             "N22 (p - r~ = 1) is either a constant or any real number. With the corrected (6.24), Theorem 2 has "
-             f"{len(b['equiv_2_corrected'])} disagreement(s) on the same {camp['tally']['systems']} random systems "
-             "(see ch6.equiv_6_24_6_52).")
-    return rc
+        note="The proof says Condition 2 'provides the necessary and sufficient condition for matrix N22 to be "
+             "Hurwitz', as the Ch. 3 twin's 'while ensuring (3.15)'. Existence checked independently by a direct "
+             "vectorized solution of (6.16)-(6.18) (replication.direct), whose attainable N22 (p - r~ = 1) is either a "
+             "constant or any real number. With the corrected (6.24) (no row [L2 0]), Theorem 2 has "
+             f"{len(b['equiv_2_corrected'])} disagreement(s) on the same {n} random systems (see ch6.equiv_6_24_6_52).")
 
 
 def corollary_claims() -> dict[str, Recomputed]:
