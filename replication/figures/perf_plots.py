@@ -10,6 +10,9 @@ __all__ = ["plot_comparison"]
 #: the scenarios drawn (the table lists all)
 PANELS = ("initial error", "unknown input", "noise", "parameters +10%")
 COLORS = {"SMFO": "C0", "functional Luenberger": "C1", "full order": "C2"}
+#: KIND → the units of time and of the functional's error (the PMSM is per unit, the robot's
+#: error mixes angles and rates, §3.4 and §6.4 are dimensionless)
+UNITS = {"neutral": ("s", "-"), "unknown-input": ("pu", "pu"), "lipschitz": ("s", "rad, rad/s"), "descriptor": ("s", "-")}
 #: points drawn per curve (a panel is about 400 pixels wide)
 MAX_POINTS = 200
 
@@ -28,7 +31,7 @@ def plot_comparison(result, out_root, name: str) -> None:
     kind = name.removeprefix("fig_beyond_perf_").replace("_", "-")
     d = result.data["perf"][kind]
     rows = d["table"]
-    fig = style.plt.figure(figsize=(9.6, 7.4))
+    fig = style.empty_figure(figsize=(9.6, 6.9))  # with its caption, fits an A4 landscape page of review.pdf
     gs = fig.add_gridspec(3, 2, height_ratios=(1, 1, 1.3))
     axes = [fig.add_subplot(gs[i // 2, i % 2]) for i in range(4)]
     for ax, sc in zip(axes, PANELS):
@@ -36,10 +39,10 @@ def plot_comparison(result, out_root, name: str) -> None:
             if scen == sc:
                 k = max(1, len(t) // MAX_POINTS)  # the runs' grids are finer than the panel resolves
                 ax.semilogy(t[::k], np.maximum(err[::k], 1e-16), color=COLORS[obs], lw=1.0, label=obs)
-        ax.set_title(sc, fontsize=9)
-        ax.set_xlabel("t")
-        ax.set_ylabel(r"$\|\hat z - z\|$")
-    axes[0].legend(fontsize=7)
+        ax.set_title(f"({'abcd'[PANELS.index(sc)]}) {sc}", fontsize=9)
+        ax.set_xlabel(f"t [{UNITS[kind][0]}]")
+        ax.set_ylabel(rf"$\|\hat z - z\|$ [{UNITS[kind][1]}]")
+    style.legend_outside(axes[1])
     tab = fig.add_subplot(gs[2, :])
     tab.axis("off")
     table = tab.table(cellText=rows[1:], colLabels=rows[0], loc="center", cellLoc="center")
@@ -48,5 +51,5 @@ def plot_comparison(result, out_root, name: str) -> None:
     table.scale(1.0, 0.95)
     fig.suptitle(result.data["labels"][kind] + (": " + "; ".join(f"{o} does not exist" for o in d["missing"])
                                                 if d["missing"] else ""), fontsize=9)
-    fig.tight_layout()
+    style.tight_layout(fig)
     style.save(fig, out_root, name)
