@@ -229,10 +229,19 @@ def _appb_block_diagonal(w):
     assert Mk.row_join(rhs).rank() > Mk.rank()
 
 
+def test_the_printed_lmi_misprint_is_a_typo_whose_counterexample_is_real(verdicts):
+    """(5.20) fails as a certificate only through its misprinted G2^T R (ch5.lmi_F22T_R), so it is a typo, like
+    ch5.lmi_F22T_R itself; its counterexample (the misprint matters) is re-checked all the same."""
+    v, typo = verdicts["ch5.lmi_printed_sufficient"], verdicts["ch5.lmi_F22T_R"]
+    assert (v.verdict, v.erratum_kind) == (typo.verdict, typo.erratum_kind) == (claims.ERRATUM, "typo")
+    assert v.witness
+    _printed_lmi(v.witness)
+    assert verdicts["ch5.cond_C_hurwitz"].verdict == claims.REPRODUCED  # the corrected form is sufficient
+
+
 RECHECKS = {
     "ch5.thm1_necessity": _ch5_necessity,
     "ch5.thm2": _ch5_thm2,
-    "ch5.lmi_printed_sufficient": _printed_lmi,
     "ch6.cor1": _ch6_corollary("corollary1_printed"),
     "ch6.cor2": _ch6_corollary("corollary2_printed"),
     "appb.observer_requires_minimality": _appb_observer,

@@ -1165,7 +1165,8 @@ def printed_lmi_claim() -> Recomputed:
                                                   for k in ("F22", "G2", "P1", "P2")}) for c in cx},
         note=("The printed (1,1) block is not symmetric and G2ᵀ R does not conform when p − p̃ ≠ 2r; made conformable "
               "either way (G2ᵀ R left out, or kept where it conforms), the printed LMI admits solutions whose N22 is "
-              "not Hurwitz, so it does not deliver the stability Theorem 2 claims from it."))
+              "not Hurwitz, so it does not deliver the stability Theorem 2 claims from it. The failure is the misprint's "
+              "(G2ᵀ R for F22ᵀ R, ch5.lmi_F22T_R): with it fixed the LMI is sufficient, so this is a typo that matters."))
 
 
 def sp_str(M) -> str:
