@@ -103,7 +103,9 @@ def _recomputed(st: dict) -> Recomputed:
     status = st["status"]
     value = None if status == "not verified" else status != "fails"
     correction = st.get("correction") if status in ("verified after correction", "fails") else None
-    note = None if status == "verified as printed" else (st.get("correction") or st["detail"])
+    # the verdict rule already states a correction ("Holds only after correction: ...", "Fails: ..."), so the
+    # note carries the step's detail only when there is none (else the report would say it twice)
+    note = None if status == "verified as printed" or correction else st["detail"]
     evidence = " ".join(x for x in (st["detail"], st.get("counterexample") and f"Counterexample: {st['counterexample']}")
                         if x)
     return Recomputed(value, display=status, note=_first_sentence(note), evidence=evidence, correction=correction,
