@@ -41,10 +41,10 @@ class Mutant:
 
 MUTANTS = (
     Mutant("verify-relative-gate", "replication/observers/core.py", "verify",
-           "if not v <= VERIFY_RTOL]", "if not v <= VERIFY_RTOL * 1e6]",
+           "if not v <= VERIFY_RTOL}", "if not v <= VERIFY_RTOL * 1e6}",
            "verify() accepts relative residuals a million times larger"),
     Mutant("verify-forward-gate", "replication/observers/core.py", "verify",
-           "if not v <= VERIFY_FORWARD_RTOL]", "if not v <= VERIFY_FORWARD_RTOL * 1e6]",
+           "if not v <= VERIFY_FORWARD_RTOL}", "if not v <= VERIFY_FORWARD_RTOL * 1e6}",
            "verify() accepts residuals a million times the size of the data"),
     Mutant("verify-pole-gate", "replication/observers/core.py", "verify",
            "bad = [e for e in errs if not e <= POLE_RTOL]", "bad = [e for e in errs if not e <= POLE_RTOL * 1e6]",

@@ -493,13 +493,15 @@ def verify(d: ObserverDesign) -> ObserverDesign:
     """
     import dataclasses
 
+    # each gate once ("not v <= tol" so that NaN fails), then its message and its tag
     rel = d.relative_residuals()
-    failures = [f"{k}: relative residual {v:.2g} > {VERIFY_RTOL:g}" for k, v in rel.items() if not v <= VERIFY_RTOL]
-    tags = [f"{k} relative residual" for k, v in rel.items() if not v <= VERIFY_RTOL]
-    fwd = d.forward_residuals()
+    bad_rel = {k: v for k, v in rel.items() if not v <= VERIFY_RTOL}
+    failures = [f"{k}: relative residual {v:.2g} > {VERIFY_RTOL:g}" for k, v in bad_rel.items()]
+    tags = [f"{k} relative residual" for k in bad_rel]
+    bad_fwd = {k: v for k, v in d.forward_residuals().items() if not v <= VERIFY_FORWARD_RTOL}
     failures += [f"{k}: residual {v:.2g} of the size of the equation's data (> {VERIFY_FORWARD_RTOL:g}: gains amplify "
-                 "rounding)" for k, v in fwd.items() if not v <= VERIFY_FORWARD_RTOL]
-    tags += [f"{k} residual against the data" for k, v in fwd.items() if not v <= VERIFY_FORWARD_RTOL]
+                 "rounding)" for k, v in bad_fwd.items()]
+    tags += [f"{k} residual against the data" for k in bad_fwd]
     N22 = d.N_blocks[d.r_tilde:, d.r_tilde:]
     eig = np.linalg.eigvals(N22) if N22.size else np.zeros(0)
     max_re = float(np.max(eig.real)) if eig.size else None
