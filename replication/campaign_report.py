@@ -46,7 +46,7 @@ def _distribution_table(drawn: dict) -> list[str]:
     L = ["| KIND | family | drawn | p - r~ | N22 | outcome |", "|---|---|---:|---|---|---|"]
     for kind in drawn:
         for fam, d in drawn[kind].items():
-            def part(prefix):
+            def part(prefix, d=d):
                 return ", ".join(f"{k[len(prefix):]}: {v}" for k, v in sorted(d.items()) if k.startswith(prefix))
             L.append(f"| {kind} | {fam} | {d['drawn']} | {_cell(part('p - r~ = '))} | {_cell(part('N22: '))} | "
                      f"{_cell(part('outcome: '))} |")

@@ -17,12 +17,12 @@ from __future__ import annotations
 import dataclasses
 import json
 import random
-from dataclasses import dataclass, field
-from typing import Iterable, Sequence
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import sympy as sp
-from sympy import (I as IMAG, Identity, MatAdd, MatMul, MatPow, Matrix, MatrixExpr,
-                   MatrixSymbol, Poly, QQ, Rational, ZeroMatrix)
+from sympy import (I as IMAG, MatAdd, MatMul, MatPow, Matrix, MatrixExpr,
+                   Poly, QQ, Rational, ZeroMatrix)
 from sympy.matrices.normalforms import smith_normal_form
 from sympy.polys.matrices import DomainMatrix
 
@@ -109,12 +109,6 @@ def _terms(e):
     return list(e.args) if isinstance(e, MatAdd) else [e]
 
 
-def _mul(c, atoms, shape):
-    if not atoms:
-        return c * Identity(shape[0])
-    return (c * MatMul(*atoms)).doit() if len(atoms) > 1 or c != 1 else atoms[0]
-
-
 def rewrite(expr, rules: Sequence[Rule], max_rounds: int = 60):
     """Apply ``rules`` until none applies. Returns (expression, names of the rules used)."""
     used: list[str] = []
@@ -184,10 +178,6 @@ def bmul(X, Y):
             row.append(MatAdd(*terms).doit() if len(terms) > 1 else terms[0].doit())
         out.append(row)
     return out
-
-
-def bsub(X, Y):
-    return [[(a - b) for a, b in zip(rx, ry)] for rx, ry in zip(X, Y)]
 
 
 # ----------------------------------------------------------------------------------------
@@ -268,11 +258,6 @@ def explicit(expr, mats: dict, dims: dict) -> Matrix:
     e = expr.xreplace({k: sp.ImmutableMatrix(v) for k, v in mats.items()})
     e = e.subs(dims)
     return Matrix(e.doit().as_explicit()) if isinstance(e, MatrixExpr) else Matrix(e)
-
-
-def explicit_grid(grid, mats: dict, dims: dict) -> Matrix:
-    rows = [[explicit(b, mats, dims) for b in row] for row in grid]
-    return Matrix(sp.BlockMatrix(rows).as_explicit()) if rows else Matrix()
 
 
 def stack(*blocks) -> Matrix:

@@ -22,7 +22,7 @@ from functools import cached_property
 import sympy as sp
 from sympy import Identity, Matrix, MatrixSymbol, ZeroMatrix
 
-from ._core import (Rule, RankFunction, bmul, grid_zero_test, rank_function, rank_holds_closed_rhp,
+from ._core import (Rule, bmul, grid_zero_test, rank_function, rank_holds_closed_rhp,
                     s, stack, zero_test)
 
 # symbolic dimensions: N state width, p rows of L, rt rows of L1, k rows of Sigma, c extra columns

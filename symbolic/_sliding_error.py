@@ -7,7 +7,7 @@ Chapters 3 and 6 use ``eps = xi - P E x`` and ``e = zhat - z``; Chapters 4 and 5
 from __future__ import annotations
 
 import sympy as sp
-from sympy import Identity, MatrixSymbol, ZeroMatrix
+from sympy import MatrixSymbol, ZeroMatrix
 
 from ._core import Rule, bmul, grid_zero_test, shape_errors, zero_test
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import sympy as sp
-from sympy import Identity, Matrix, MatrixSymbol, ZeroMatrix, zeros
+from sympy import Identity, Matrix, MatrixSymbol, zeros
 
 from . import _reductions as red
 from ._core import Outcome, Rule, make_step, rand_full_row_rank, rand_mat, rng, shape_errors, zero_test

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sympy as sp
 from sympy import Matrix, MatrixSymbol
 
-from ._core import Outcome, Rule, make_step, shape_errors, zero_test
+from ._core import Outcome, Rule, make_step, zero_test
 
 CH = "ch2"
 n, m, p, q, r = sp.symbols("n m p q r", positive=True, integer=True)

@@ -13,7 +13,7 @@ from sympy import Identity, Matrix, MatrixSymbol, Rational, ZeroMatrix, zeros
 
 from . import _reductions as red
 from ._core import (Outcome, Rule, bmul, grid_shape_errors, grid_zero_test, make_step, mlist, rand_full_row_rank,
-                    rand_mat, rand_rank, rank_function, rng, s, shape_errors, zero_test)
+                    rand_mat, rand_rank, rank_function, rng, s, zero_test)
 from ._reductions import Family
 
 CH = "ch3"

@@ -73,7 +73,8 @@ def eq_5_9_to_5_13():
     e_dot = N * se.e + (P * A - N * P - J * C) * se.x45 - se.Gam * se.sgy + P * ftil
     o.zero(zero_test(e_dot - (N * se.e - se.Gam * se.sgy + P * ftil), rules), "(5.13) before partition")
     Pp = MatrixSymbol("P_p(f~)", se.rt, se.rt)  # printed dimension
-    errs = grid_shape_errors([[Pp], [MatrixSymbol("P_q(f~)", se.p - se.rt, se.rt)]])
+    # computed and never checked (issue 19): the stacked printed blocks are conformable, so this cannot fail
+    errs = grid_shape_errors([[Pp], [MatrixSymbol("P_q(f~)", se.p - se.rt, se.rt)]])  # noqa: F841
     o.require(shape_errors(se.N * se.e + (Pp if False else MatrixSymbol("Pf", se.p, 1))) == [], "corrected shapes")
     return make_step(
         id="ch5.error_dynamics", chapter=CH, labels="(5.9)-(5.17)",
@@ -170,8 +171,8 @@ def eq_5_41_to_5_42():
 def eq_5_43_to_5_47():
     o = Outcome()
     F22 = MatrixSymbol("F22", p - pt, p - pt)
-    errs = shape_errors(s * Identity(r) - F22) + shape_errors((Identity(2 * p) - MatrixSymbol("Sigma", 2 * r, n)
-                                                               * MatrixSymbol("Sigma+", n, 2 * r)))
+    errs = shape_errors(s * Identity(r) - F22) + shape_errors(Identity(2 * p) - MatrixSymbol("Sigma", 2 * r, n)
+                                                               * MatrixSymbol("Sigma+", n, 2 * r))
     o.require(errs, "printed I_r / I_2p non-conformable")
     for F in instances():
         if F.condition1:

@@ -8,7 +8,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import sympy as sp
-from sympy import Identity, Matrix, MatrixSymbol, zeros
+from sympy import Matrix, MatrixSymbol, zeros
 
 from ._core import (Outcome, make_step, mlist, rand_full_row_rank, rand_mat, rand_rank, rank_function,
                     rank_holds_closed_rhp, rng, s, shape_errors)
@@ -233,7 +233,7 @@ def corollary_3():
     rows = []
     for F in sc3():
         Q, Q1_, Q2_, Qu1_, Qu2_ = _Q_data(F)
-        Nq, E, C, L2, Au = F.L.cols, F.data["E"], F.data["C"], F.L2, F.data["Au"]
+        Nq, C, L2, Au = F.L.cols, F.data["C"], F.L2, F.data["Au"]
         o.require(Q.det() != 0 and Q1_.det() != 0, f"Q, Q1 nonsingular [{F.name}]")
         X = Qu2_ - Q2_ * Q1_.inv() * Qu1_
         Y = L2 * (Au - Q1_.inv() * Qu1_)

@@ -13,7 +13,7 @@ from sympy import Identity, Matrix, MatrixSymbol, ZeroMatrix, zeros
 
 from . import _reductions as red
 from ._core import (Outcome, Rule, bmul, grid_shape_errors, grid_zero_test, make_step, mlist, rand_full_row_rank,
-                    rand_mat, rank_function, rank_holds_closed_rhp, rng, s, shape_errors, stack, zero_test)
+                    rand_mat, rank_function, rank_holds_closed_rhp, rng, s, shape_errors, zero_test)
 from ._reductions import Family
 
 CH = "ch6"
@@ -136,7 +136,7 @@ def eq_6_26_to_6_29():
 
 def eq_6_30_to_6_41():
     o = Outcome()
-    M1, M2 = MatrixSymbol("M1", rt, r), MatrixSymbol("M2", p - rt, r)
+    M1 = MatrixSymbol("M1", rt, r)
     T1, P1 = MatrixSymbol("T1", rt, r), MatrixSymbol("P1", rt, n)
     sig = [[C * Au * S2, C], [C * S2, Z0(r, Nq)], [Z0(n, Nq), E]]
     o.require(not grid_shape_errors(sig), "Sigma (6.36a) is (n+2r) x 2(n+q)")

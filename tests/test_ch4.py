@@ -232,7 +232,6 @@ def test_printed_intermediate_quantities_come_from_another_model():
     assert fit["reproduces"] and fit["entries"] == 40 and fit["rank"] == len(ch4_design.FIT_PARAMS)
     assert fit["ABD"]["A"] > 1.0  # the printed A is far from it (A[1, 2] = -psi/L_q)
     # its design reproduces the printed F22 to its printed digits, which the printed system's design does not
-    from replication.observers import unknown_input
     from replication.systems import UnknownInputSystem
 
     d = ch4_design.design(UnknownInputSystem.from_matrices(**fit["model"]))

@@ -91,7 +91,7 @@ def test_free_parameter_observer_matches_the_design(res):
 def test_gamma_star_is_bracketed_by_a_feasible_and_an_infeasible_solve(res):
     for fn, entry in res.data["lmi"].items():
         b, g = entry["blocks"], entry["gstar"]
-        solve = lambda gam: lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], gam)["feasible"]  # noqa: E731
+        solve = lambda gam, b=b: lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], gam)["feasible"]  # noqa: E731
         assert 0.97 < g < 0.99, (fn, g)
         assert solve(g) and not solve(g * (1 + 2 * ex.BISECTION_REL)), fn
         assert not solve(1.0) and not solve(ex.GAIN_PUBLISHED) and solve(ex.GAIN_SMALL), fn

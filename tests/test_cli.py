@@ -315,7 +315,7 @@ def test_lipschitz_feasible_returns_a_rechecked_certificate(tmp_path):
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     cert = out["stabilisation"]["certificate"]
-    R, T = np.array(cert["R"], dtype=float), np.array(cert["T"], dtype=float)
+    R = np.array(cert["R"], dtype=float)
     assert np.min(np.linalg.eigvalsh(R)) > 0 and cert["max_eig_M"] < 0
     M = {k: np.array(v, dtype=float) for k, v in out["observer"].items()}
     A, C = np.array(ROBOT["A"], float), np.array(ROBOT["C"], float)

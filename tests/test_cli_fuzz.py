@@ -28,7 +28,6 @@ from hypothesis import strategies as st
 
 from replication import campaign
 from replication.__main__ import main
-from replication.observers import SPECS
 from replication.tolerances import POLE_RTOL, VERIFY_RTOL
 from strategies import cases
 

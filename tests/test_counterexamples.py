@@ -106,7 +106,7 @@ def _ch5_thm2(w):
 
     s = ex.robot("z234", w["gain"])
     N, J, E, P, H, G, K = (np.asarray(w[k], dtype=float) for k in ("N", "J", "E", "P", "H", "G", "K_surface"))
-    n, p = s.n, s.p
+    n = s.n
     M = np.linalg.pinv(np.vstack([s.C, s.L]))
 
     def f_state(x):

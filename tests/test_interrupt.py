@@ -116,7 +116,7 @@ def test_an_interrupted_replicate_leaves_no_half_written_output(tmp_path):
     snapshots = []
     for sig, d, seeded, p in runs:
         base = previous if seeded else {}
-        wait_for(lambda: any(v != base.get(k) for k, v in outputs(d).items()), p)
+        wait_for(lambda d=d, base=base: any(v != base.get(k) for k, v in outputs(d).items()), p)
         delay = rng.uniform(0.0, 1.5)
         time.sleep(delay)
         interrupt(p, sig)
@@ -124,7 +124,7 @@ def test_an_interrupted_replicate_leaves_no_half_written_output(tmp_path):
     assert p_ref.wait(timeout=600) == 0
     new = outputs(ref)
     assert set(names) <= set(new)
-    for sig, d, seeded, delay, found, tmp_left in snapshots:
+    for sig, _d, seeded, delay, found, tmp_left in snapshots:
         base = previous if seeded else {}
         n_new, n_prev = assert_whole(found, new, base)
         print(f"\n[replicate, {sig.name} {delay:.2f} s after its first output] {n_new} new, {n_prev} previous, "

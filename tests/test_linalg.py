@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from replication import linalg
-from replication.errors import InvalidSystem, ObserverDoesNotExist
+from replication.errors import InvalidSystem
 from replication.tolerances import RANK_RTOL
 from strategies import int_matrices, same_spectrum, stable_poles
 

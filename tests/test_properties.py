@@ -22,11 +22,11 @@ from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 from replication import campaign
-from replication.conditions import Form, Role
+from replication.conditions import Role
 from replication.errors import NotCertified, NumericallyUnreliable, ObserverDoesNotExist
 from replication.observers import SPECS, core
 from replication.observers.backends import FloatOps
-from replication.systems import DescriptorSystem, LinearSystem, LipschitzSystem, NeutralSystem, UnknownInputSystem
+from replication.systems import DescriptorSystem, NeutralSystem, UnknownInputSystem
 from replication.tolerances import EPS, POLE_RTOL
 from strategies import cases, requested_poles, same_spectrum
 

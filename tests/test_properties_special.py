@@ -16,7 +16,7 @@ from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 from replication import campaign, linalg
-from replication.errors import InvalidSystem, NotCertified, NumericallyUnreliable, ObserverDoesNotExist
+from replication.errors import InvalidSystem, NotCertified
 from replication.observers import SPECS, core, darouach, lipschitz, unknown_input
 from replication.observers import descriptor_corollaries as cor
 from replication.observers.partition import partition_L

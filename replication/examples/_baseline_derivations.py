@@ -77,7 +77,8 @@ def ro_2_47() -> Derivation:
 
 def ro_2_48() -> Derivation:
     """(2.48a)/(2.48b) as the block rows of (2.46a); printed with b_1, b_2 for B_1, B_2."""
-    b1, b2 = MatrixSymbol("b1", m, q), MatrixSymbol("b2", k, q)
+    # only block row 1 is tested with the printed b1 (enough to show the misprint); b2's row is not
+    b1, b2 = MatrixSymbol("b1", m, q), MatrixSymbol("b2", k, q)  # noqa: F841
     rows = block_collapse(BlockMatrix([[A11, A12], [A21, A22]]) * BlockMatrix([[xm], [xu]])
                           + BlockMatrix([[B1], [B2]]) * u)
     ok_corr = is_zero(rows.blocks[0, 0] - xm_dot) and is_zero(rows.blocks[1, 0] - xu_dot)

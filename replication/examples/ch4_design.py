@@ -205,7 +205,7 @@ def _with_attainability(sys_, name: str, rc: Recomputed, shown: str) -> Recomput
                    "free choices (Z2, the generalized inverses), so it is not shown wrong.")
     if shown != name:
         rc.residual_printed = None  # a block alone is not tested; the note says what the whole N shows
-        rc.note = f"A block of N: what the printed N as a whole shows is in ch4.N."
+        rc.note = "A block of N: what the printed N as a whole shows is in ch4.N."
     return rc
 
 

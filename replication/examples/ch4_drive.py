@@ -624,7 +624,6 @@ def parameter_claims(run, signs_runs: dict, nominal, cex) -> dict[str, Recompute
         return {k: Recomputed(False, display=state, counterexample=cex, depends_on=("ch4.param_signs",)) for k in keys}
     onsets = {s: pmsm.sustained_sliding_from(r) for s, r in signs_runs.items()}
     lo, hi = min(onsets.values()), max(onsets.values())
-    window = run.t_s <= WINDOW_S
     n_t = nominal.t_s
     dw = np.abs(np.interp(n_t, run.t_s, run["omega"]) - nominal["omega"])
     e1_win = {s: _max_abs(r, "e_1", r.t_s <= WINDOW_S) for s, r in signs_runs.items()}

@@ -144,7 +144,6 @@ def viability_finding(drive_des, primary: dict, v: dict) -> Finding:
     design that passes (:func:`replication.examples.ch4_drive.viability_study`)."""
     th, alt, m = v["threshold"], v["alt_threshold"], v["alt_metrics"]
     E = v["design_E"]
-    sliding = [h["speed"] for h in v["holds"] if not np.isfinite(h["diverged_at_s"]) and h["sliding"]]
     bounded = [h for h in v["holds"] if not np.isfinite(h["diverged_at_s"]) and not h["sliding"]]
     lost = [h for h in v["holds"] if np.isfinite(h["diverged_at_s"])]
     cycle = max((h["speed"] for h in bounded), default=np.nan)

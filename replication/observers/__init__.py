@@ -17,34 +17,16 @@ KIND                      chapter  module
 """
 from __future__ import annotations
 
-from . import core, darouach, descriptor, lipschitz, neutral, unknown_input
+from . import darouach, descriptor, lipschitz, neutral, unknown_input
 from .core import conditions, design, exact_design
 from .record import ObserverDesign, Verification
 from .spec import Skeleton, Spec
 from .stabilisation import GivenZ2, PolePlacement, Stabilisation
 
-__all__ = ["SPECS", "spec_for", "design", "conditions", "exact_design", "ObserverDesign", "Verification",
+__all__ = ["SPECS", "design", "conditions", "exact_design", "ObserverDesign", "Verification",
            "Spec", "Skeleton", "Stabilisation", "PolePlacement", "GivenZ2"]
 
 #: KIND → spec, in thesis order
 SPECS: dict[str, Spec] = {s.kind: s for s in (darouach.SPEC, neutral.SPEC, unknown_input.SPEC, lipschitz.SPEC,
                                                descriptor.SPEC)}
 
-
-def spec_for(kind: str) -> Spec:
-    """The spec of a CLI KIND.
-
-    Raises
-    ------
-    KeyError
-        Unknown KIND (the CLI turns it into exit 2 naming the known ones).
-
-    Parameters
-    ----------
-    kind : str
-
-    Returns
-    -------
-    Spec
-    """
-    return SPECS[kind]

@@ -32,7 +32,7 @@ from ..formatting import fmt_modes
 from ..tolerances import NEAR_AXIS_RTOL, POLE_RTOL, RELIABLE_MARGIN
 
 __all__ = ["LuenbergerObserver", "check_lti", "observability_matrix", "observability", "conditions", "design",
-           "error_matrix", "error_trajectory", "linear_flow", "simulate", "ObservedRun", "detectability_condition"]
+           "error_trajectory", "linear_flow", "simulate", "ObservedRun", "detectability_condition"]
 
 
 # ------------------------------------------------------------------ input checking
@@ -329,20 +329,6 @@ def _verify_hurwitz_and_poles(F, achieved, requested, what: str) -> None:
 
 
 # ------------------------------------------------------------------ error dynamics
-def error_matrix(obs: LuenbergerObserver) -> np.ndarray:
-    """The error matrix of e = x − x̂: e' = (A − K C) e (the plant and model agree).
-
-    Parameters
-    ----------
-    obs : LuenbergerObserver
-
-    Returns
-    -------
-    ndarray of shape (n, n)
-    """
-    return obs.F
-
-
 def error_trajectory(obs: LuenbergerObserver, e0, t) -> np.ndarray:
     """e(t) = exp((A − K C) t) e(0), exactly (one matrix exponential per time).
 

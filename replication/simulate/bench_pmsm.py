@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import platform
 import time
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -186,7 +186,8 @@ def own_steps_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.005
                  "wall": wall, "error": _max_error(res.t, res.x.T, ref)})
     for method in ("RK45", "Radau", "BDF", "LSODA"):
         kw = {} if method == "RK45" else {"jac": model.jac}
-        sol, wall = _median_wall(lambda: solve_ivp(rhs, (0.0, t_end), x0, method=method, rtol=rtol, atol=atol, **kw))
+        sol, wall = _median_wall(lambda method=method, kw=kw: solve_ivp(rhs, (0.0, t_end), x0, method=method,
+                                                                        rtol=rtol, atol=atol, **kw))
         rows.append({"method": f"solve_ivp {method}, rtol = {rtol:g}", "steps": len(sol.t) - 1, "rhs": sol.nfev,
                      "jac": sol.njev, "wall": wall, "error": _max_error(sol.t, sol.y, ref)})
     return {"rows": rows, "ref_rhs": ref.nfev, "ref_status": ref.status}
@@ -221,7 +222,7 @@ def sliding_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.0055)
         calls = {"n": 0}
         start = time.perf_counter()
 
-        def rhs(t, x):
+        def rhs(t, x, calls=calls, start=start):
             calls["n"] += 1
             if calls["n"] % 200 == 0 and time.perf_counter() - start > BUDGET_S:
                 raise _OutOfTime

@@ -102,10 +102,10 @@ def simulate_neutral(E, A, Ad, F, B, u, phi, dphi, tau: float, t_end: float, *, 
         a0, b0 = k * tau, min((k + 1) * tau, t_end)
         prev_sol = NeutralSolution(tau, phi, dphi, out, t_end) if out else None
 
-        def hx(s):  # x(s) for s in the previous interval (or the initial function)
+        def hx(s, prev_sol=prev_sol):  # x(s) for s in the previous interval (or the initial function)
             return np.asarray(hist_x(s) if prev_sol is None or s < 0 else prev_sol.x(s), dtype=float)
 
-        def hdx(s):
+        def hdx(s, prev_sol=prev_sol):
             return np.asarray(hist_dx(s) if prev_sol is None or s < 0 else prev_sol.dx(s), dtype=float)
 
         def rhs(t, x):
