@@ -20,6 +20,10 @@ from .observers import SPECS
 from .observers.backends import FloatOps
 from .outputs import write_text
 
+__all__ = ["SIZES", "SEED", "design_scaling", "cli_design_scaling", "replicate_timing", "claims_timing", "SECTIONS",
+           "replace_section", "main"]
+
+
 #: sizes n of the design-scaling table
 SIZES = (8, 16, 32, 64, 128, 256, 512)
 #: seed of the planted systems (any fixed value: only reproducibility matters)

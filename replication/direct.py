@@ -25,6 +25,9 @@ import numpy as np
 from . import linalg
 from .tolerances import DIRECT_RTOL
 
+__all__ = ["DirectSolution", "solve_direct", "fixed_residual_certificate", "neutral_direct", "descriptor_direct",
+           "unknown_input_equations", "unknown_input_direct", "linear_direct"]
+
 
 @dataclass(frozen=True)
 class DirectSolution:

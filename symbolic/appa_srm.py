@@ -11,6 +11,10 @@ import sympy as sp
 
 from ._core import Outcome, Step, make_step
 
+__all__ = ["t", "omega_h", "K_om", "SG", "OBSERVER", "position_error", "velocity_error", "velocity_error_reduced",
+           "convergence_pair", "sliding_dynamics", "error_function_sign", "steps"]
+
+
 CH = "appa"
 
 t = sp.Symbol("t", real=True)

@@ -14,6 +14,9 @@ from . import _reductions as red
 from ._core import Outcome, Rule, make_step, rand_full_row_rank, rand_mat, rng, shape_errors, zero_test
 from ._reductions import Family
 
+__all__ = ["family", "instances", "eq_2_32_to_2_35", "eq_2_36_to_2_43", "steps"]
+
+
 CH = "ch2"
 n, p, r, m = sp.symbols("n p r m", positive=True, integer=True)
 A, C, L, Lp = MatrixSymbol("A", n, n), MatrixSymbol("C", p, n), MatrixSymbol("L", r, n), MatrixSymbol("L+", n, r)

@@ -6,6 +6,9 @@ from sympy import Matrix, MatrixSymbol
 
 from ._core import Outcome, Rule, make_step, zero_test
 
+__all__ = ["eq_2_15_to_2_22", "eq_2_23_to_2_25", "eq_2_26_to_2_31", "steps"]
+
+
 CH = "ch2"
 n, m, p, q, r = sp.symbols("n m p q r", positive=True, integer=True)
 A, B, C = MatrixSymbol("A", n, n), MatrixSymbol("B", n, m), MatrixSymbol("C", p, n)

@@ -7,6 +7,9 @@ from sympy import Matrix, eye
 
 from ._core import Outcome, make_step
 
+__all__ = ["eq_3_6_to_3_8", "eq_3_12", "eq_3_14a", "eq_3_21", "theorem1_bound", "steps"]
+
+
 CH = "ch3"
 
 

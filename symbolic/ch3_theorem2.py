@@ -16,6 +16,11 @@ from ._core import (Outcome, Rule, bmul, grid_shape_errors, grid_zero_test, make
                     rand_mat, rand_rank, rank_function, rng, s, zero_test)
 from ._reductions import Family
 
+__all__ = ["family", "random_family", "example_family", "instances", "tilde_cond1", "eq_3_26_to_3_30",
+           "eq_3_31_to_3_40", "equiv_3_24_3_41", "eq_3_43_to_3_50", "equiv_3_25_3_51", "eq_3_55_to_3_62", "example",
+           "steps"]
+
+
 CH = "ch3"
 n, r, p, rt = sp.symbols("n r p rt", positive=True, integer=True)
 W2 = 2 * n

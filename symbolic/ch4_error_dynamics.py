@@ -6,6 +6,9 @@ from sympy import MatrixSymbol, ZeroMatrix
 from . import _sliding_error as se
 from ._core import Outcome, Rule, make_step, shape_errors, zero_test
 
+__all__ = ["eq_4_13", "eq_4_15_4_21", "steps"]
+
+
 CH = "ch4"
 
 

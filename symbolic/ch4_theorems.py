@@ -15,6 +15,10 @@ from ._core import (Outcome, Rule, make_step, mlist, rand_full_row_rank, rand_ma
                     rank_holds_closed_rhp, rng, s, zero_test)
 from ._reductions import Family
 
+__all__ = ["family", "random_family", "constructed", "instances", "eq_4_24_to_4_44", "theorem2", "theorem3",
+           "uio_instances", "reduction_4_51", "reduction_4_52", "steps"]
+
+
 CH = "ch4"
 n, r, p, pt, q = sp.symbols("n r p pt q", positive=True, integer=True)
 

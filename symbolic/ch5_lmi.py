@@ -6,6 +6,9 @@ from sympy import Identity, Matrix, MatrixSymbol, ZeroMatrix
 
 from ._core import Outcome, Rule, bmul, grid_shape_errors, grid_zero_test, make_step, mlist, shape_errors
 
+__all__ = ["lyapunov_bound", "lyapunov_step", "lmi_step", "steps"]
+
+
 CH = "ch5"
 m, n, k = sp.symbols("m n k", positive=True, integer=True)  # m = p - p~, n states, k = 2r rows of G2, P2
 

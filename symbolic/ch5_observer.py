@@ -15,6 +15,10 @@ from ._core import (Outcome, Rule, grid_shape_errors, make_step, mlist, rand_ful
                     shape_errors, zero_test)
 from ._reductions import Family
 
+__all__ = ["PiFamily", "pi_family", "instances", "eq_5_9_to_5_13", "eq_5_31_to_5_37", "eq_5_38_to_5_40",
+           "eq_5_41_to_5_42", "eq_5_43_to_5_47", "steps"]
+
+
 CH = "ch5"
 n, r, p, pt = sp.symbols("n r p pt", positive=True, integer=True)
 

@@ -14,6 +14,10 @@ from ._core import (Outcome, make_step, mlist, rand_full_row_rank, rand_mat, ran
                     rank_holds_closed_rhp, rng, s, shape_errors)
 from .ch6_theorem2 import family
 
+__all__ = ["special_case_1", "special_case_1_literal", "special_case_2", "sc1", "sc2", "corollary_1",
+           "corollary_1_printed", "corollary_2", "sc3", "corollary_3", "steps"]
+
+
 CH = "ch6"
 
 

@@ -7,6 +7,9 @@ from sympy import Matrix, eye
 from . import _sliding_error as se
 from ._core import Outcome, make_step
 
+__all__ = ["eq_6_6_to_6_8", "eq_6_12", "eq_6_14", "eq_6_20", "theorem1_bound", "steps"]
+
+
 CH = "ch6"
 
 

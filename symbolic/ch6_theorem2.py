@@ -16,6 +16,11 @@ from ._core import (Outcome, Rule, bmul, grid_shape_errors, grid_zero_test, make
                     rand_mat, rank_function, rank_holds_closed_rhp, rng, s, shape_errors, zero_test)
 from ._reductions import Family
 
+__all__ = ["family", "random_family", "counterexample_family", "instances", "printed_cond2_lhs", "printed_6_48_lhs",
+           "eq_6_25", "eq_6_26_to_6_29", "eq_6_30_to_6_41", "eq_6_42_to_6_47", "equiv_6_23_6_48", "eq_6_49_to_6_51",
+           "cond2_equiv", "cond2_printed", "eq_6_55_to_6_57", "thm2_iff", "steps"]
+
+
 CH = "ch6"
 n, q, r, p, rt = sp.symbols("n q r p rt", positive=True, integer=True)
 Nq = n + q

@@ -1,44 +1,61 @@
 """The public API is documented (numpydoc), as python-control enforces for its own
-(``control/tests/docstrings_test.py``): every public name has a docstring; every public
-function documents each of its parameters under "Parameters", has "Returns" when it
+(``control/tests/docstrings_test.py``): the test walks the packages ``replication`` and ``symbolic``
+itself (every module whose dotted name has no part starting with ``_``), and every public module
+declares ``__all__``; every public function or class of an ``__all__`` has a docstring; every
+public function documents each of its parameters under "Parameters", has "Returns" when it
 returns something and "Raises" when it raises on purpose; the chapter modules' design and
-conditions functions cite the thesis equations they implement."""
+conditions functions cite the thesis equations they implement.
+
+``UNDOCUMENTED`` lists what the walk found missing when it replaced the hand-written list of 34
+modules (issue 19), in modules other engineers were changing at the time.  Each entry is an
+expected failure (strict: documenting one fails the test until its entry is deleted), so the list
+only shrinks and nothing new joins it."""
 import importlib
 import inspect
+import pkgutil
 import re
 
 import pytest
 
+import replication
+import symbolic
 from replication.observers import SPECS
 
-MODULES = ["replication", "replication.systems", "replication.errors", "replication.linalg", "replication.conditions",
-           "replication.formatting", "replication.inputs", "replication.outputs", "replication.claims_cache", "replication.planted",
-           "replication.tolerances", "replication.observers", "replication.observers.core",
-           "replication.observers.spec", "replication.observers.record", "replication.observers.stabilisation",
-           "replication.observers.partition", "replication.observers.backends", "replication.observers.luenberger",
-           "replication.observers.reduced_order", "replication.observers.utkin", "replication.interop",
-           "replication.design_cli", "replication.lazy", "replication.observers.normalisation",
-           "replication.observers.reaching", "replication.observers.redundancy",
-           "replication.domain", "replication.observers.lipschitz_discrete", "replication.observers.discrete",
-           "replication.simulate.discrete_sliding", "replication.simulate.sampled_data", "replication.evaluation",
-           "replication.observers.uio"]
+PACKAGES = (replication, symbolic)
+
+
+def public_modules() -> list[str]:
+    """Every module of the two packages whose dotted name has no ``_private`` part (nor ``__main__``)."""
+    names = []
+    for pkg in PACKAGES:
+        names.append(pkg.__name__)
+        for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
+            if not any(part.startswith("_") for part in m.name.split(".")):
+                names.append(m.name)
+    return sorted(names)
+
+
+MODULES = public_modules()
 CHAPTER_MODULES = sorted({type(s).__module__ for s in SPECS.values()})
 EQUATION = re.compile(r"\(\d\.\d+[a-e]?\)|§\d")
 
 
 def public_members():
-    for modname in MODULES + CHAPTER_MODULES:
+    """(canonical name, object) of every function and class in a public module's ``__all__``, each once
+    (an object exported by several modules is checked under the module that defines it)."""
+    seen = {}
+    for modname in MODULES:
         mod = importlib.import_module(modname)
-        names = getattr(mod, "__all__", None)
-        assert names is not None, f"{modname} has no __all__"
-        for name in names:
-            obj = getattr(mod, name)
+        for name in getattr(mod, "__all__", ()):
+            obj = getattr(mod, name, None)
             if inspect.isfunction(obj) or inspect.isclass(obj):
-                yield f"{modname}.{name}", obj
+                seen.setdefault(f"{obj.__module__}.{obj.__qualname__}", obj)
+    return sorted(seen.items())
 
 
 def documented_parameters(doc: str) -> str:
-    m = re.search(r"Parameters\n\s*-+\n(.*?)(\n\s*(Returns|Yields|Raises|Attributes|Notes|Examples)\n\s*-+|\Z)", doc, re.S)
+    m = re.search(r"Parameters\n\s*-+\n(.*?)(\n\s*(Returns|Yields|Raises|Attributes|Notes|Examples)\n\s*-+|\Z)",
+                  doc, re.S)
     return m.group(1) if m else ""
 
 
@@ -48,32 +65,177 @@ def own_params(func):
             if p.name not in ("self", "cls") and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
 
 
-MEMBERS = list(public_members())
-
-
-def test_the_api_walk_finds_the_chapter_modules():
-    assert {"replication.observers.neutral", "replication.observers.descriptor"} <= set(CHAPTER_MODULES)
-    assert len(MEMBERS) > 40
-
-
-@pytest.mark.parametrize("qualname,obj", MEMBERS, ids=[m[0] for m in MEMBERS])
-def test_public_name_is_documented(qualname, obj):
+def documentation_gaps(qualname: str, obj) -> list[str]:
+    """What the numpydoc rules above find missing in the docstring of ``obj`` (empty: none)."""
     doc = inspect.getdoc(obj) or ""
-    assert doc.strip(), f"{qualname}: no docstring"
+    if not doc.strip():
+        return [f"{qualname}: no docstring"]
     if not inspect.isfunction(obj):
-        return
+        return []
+    gaps = []
     params = own_params(obj)
     if params:
         section = documented_parameters(doc)
-        assert section, f"{qualname}: no 'Parameters' section"
         missing = [p.name for p in params if not re.search(rf"(^|\n|, ){re.escape(p.name)}\b", section)]
-        assert not missing, f"{qualname}: parameters not documented: {missing}"
+        if not section:
+            gaps.append(f"{qualname}: no 'Parameters' section")
+        elif missing:
+            gaps.append(f"{qualname}: parameters not documented: {missing}")
     ret = inspect.signature(obj).return_annotation
-    if ret not in (inspect.Signature.empty, None, "None"):
-        assert re.search(r"(Returns|Yields)\n\s*-+", doc), f"{qualname}: no 'Returns' section"
-    src = inspect.getsource(obj)
-    if re.search(r"^\s+raise [A-Z]", src, re.M):
-        assert re.search(r"Raises\n\s*-+", doc), f"{qualname}: raises but has no 'Raises' section"
+    if ret not in (inspect.Signature.empty, None, "None") and not re.search(r"(Returns|Yields)\n\s*-+", doc):
+        gaps.append(f"{qualname}: no 'Returns' section")
+    if re.search(r"^\s+raise [A-Z]", inspect.getsource(obj), re.M) and not re.search(r"Raises\n\s*-+", doc):
+        gaps.append(f"{qualname}: raises but has no 'Raises' section")
+    return gaps
+
+
+#: canonical names (module.qualname) whose docstrings the walk found incomplete (see the module docstring)
+UNDOCUMENTED: frozenset[str] = frozenset({
+    "replication.bench.claims_timing", "replication.bench.cli_design_scaling", "replication.bench.design_scaling",
+    "replication.bench.main", "replication.bench.replicate_timing", "replication.campaign.deciding_decisions",
+    "replication.campaign.draw_hurwitz", "replication.campaign.tasks", "replication.campaign_report.campaign_section",
+    "replication.campaign_report.load_campaign", "replication.claims.category",
+    "replication.claims.derivations.agreements", "replication.direct.descriptor_direct",
+    "replication.direct.linear_direct", "replication.direct.neutral_direct", "replication.direct.solve_direct",
+    "replication.direct.unknown_input_direct", "replication.direct.unknown_input_equations",
+    "replication.examples.beyond_future_work.sampled_descriptor", "replication.examples.beyond_sampled.operating_point",
+    "replication.examples.beyond_sampled.sawtooth_band", "replication.examples.ch1_trajectories.observed_plant_check",
+    "replication.examples.ch1_trajectories.sign_changes", "replication.examples.ch1_trajectories.spiral_stats",
+    "replication.examples.ch1_trajectories.utkin_stats", "replication.examples.ch1_trajectories.winding",
+    "replication.examples.ch1_trajectories.winding_form", "replication.examples.ch2_baselines.index_campaign",
+    "replication.examples.ch2_baselines.lemma_campaign", "replication.examples.ch2_baselines.placement_campaign",
+    "replication.examples.ch2_baselines.reduced_order_run", "replication.examples.ch2_baselines.utkin_campaign",
+    "replication.examples.ch2_baselines.utkin_check", "replication.examples.ch2_baselines.utkin_observer_vs_error",
+    "replication.examples.ch2_darouach.closed_loop_claim", "replication.examples.ch2_darouach.example_claims",
+    "replication.examples.ch2_darouach.example_system", "replication.examples.ch2_darouach.hand_family_residual",
+    "replication.examples.ch2_darouach.lemma_campaign", "replication.examples.ch2_darouach.lemma_claims",
+    "replication.examples.ch3_neutral.design_claims", "replication.examples.ch3_neutral.findings",
+    "replication.examples.ch3_neutral.neutral_chain_root", "replication.examples.ch3_neutral.plant_simulation",
+    "replication.examples.ch3_neutral.rho_of", "replication.examples.ch3_neutral.run",
+    "replication.examples.ch3_neutral.system", "replication.examples.ch3_neutral.theorem_campaign",
+    "replication.examples.ch3_neutral.theorem_claims", "replication.examples.ch3_neutral.thesis_design",
+    "replication.examples.ch3_neutral.u", "replication.examples.ch4_design.attainability_evidence",
+    "replication.examples.ch4_design.consistency", "replication.examples.ch4_design.consistency_claims",
+    "replication.examples.ch4_design.design", "replication.examples.ch4_design.design_claims",
+    "replication.examples.ch4_design.half_units", "replication.examples.ch4_design.printed",
+    "replication.examples.ch4_design.system", "replication.examples.ch4_design.theorem1_system",
+    "replication.examples.ch4_drive.behaviour_claims", "replication.examples.ch4_drive.decoupling_instability",
+    "replication.examples.ch4_drive.drive_design", "replication.examples.ch4_drive.drive_observer",
+    "replication.examples.ch4_drive.physical_load_conditions", "replication.examples.ch4_drive.reading_runs",
+    "replication.examples.ch4_drive.run_scenarios", "replication.examples.ch4_drive.sampled_relay_sawtooth",
+    "replication.examples.ch4_drive.sawtooth_claim", "replication.examples.ch4_drive.sensorless_instability_text",
+    "replication.examples.ch4_drive.tuning_claims", "replication.examples.ch4_drive.until",
+    "replication.examples.ch4_drive.viability_study", "replication.examples.ch4_intervals.excluding_zero",
+    "replication.examples.ch4_intervals.printed_box", "replication.examples.ch4_intervals.relation_excludes_zero",
+    "replication.examples.ch4_pmsm.run", "replication.examples.ch4_tables.implied_inductances",
+    "replication.examples.ch4_tables.matrix_claims", "replication.examples.ch4_tables.table_claims",
+    "replication.examples.ch4_theorems.model_claims", "replication.examples.ch4_theorems.special_case_claims",
+    "replication.examples.ch4_theorems.theorem_campaign", "replication.examples.ch4_theorems.theorem_claims",
+    "replication.examples.ch6_seventh_order.corollary_campaign",
+    "replication.examples.ch6_seventh_order.corollary_claims", "replication.examples.ch6_seventh_order.d_unknown",
+    "replication.examples.ch6_seventh_order.design_claims", "replication.examples.ch6_seventh_order.findings",
+    "replication.examples.ch6_seventh_order.fmt_system", "replication.examples.ch6_seventh_order.plant_simulation",
+    "replication.examples.ch6_seventh_order.run", "replication.examples.ch6_seventh_order.standing_counterexample",
+    "replication.examples.ch6_seventh_order.system", "replication.examples.ch6_seventh_order.theorem_campaign",
+    "replication.examples.ch6_seventh_order.theorem_claims", "replication.examples.ch6_seventh_order.thesis_design",
+    "replication.examples.ch6_seventh_order.u", "replication.examples.ch7_conclusions.structure_claims",
+    "replication.figures.error_trajectories.plot_error_trajectories",
+    "replication.figures.error_trajectories.plot_full_simulation", "replication.figures.fig1_1.make",
+    "replication.figures.fig1_2.make", "replication.figures.fig1_5.make", "replication.figures.fig1_6.make",
+    "replication.figures.fig2_1.make", "replication.figures.fig2_2.make", "replication.figures.fig2_3.make",
+    "replication.figures.fig2_4.make", "replication.figures.fig2_5.make", "replication.figures.fig2_9.make",
+    "replication.figures.fig4_1.make", "replication.figures.figC_1.draw_loop", "replication.figures.figC_1.make",
+    "replication.figures.figC_3.make", "replication.figures.index.status_of", "replication.figures.make",
+    "replication.figures.pmsm_plots.fig4_2", "replication.figures.pmsm_plots.fig4_3",
+    "replication.figures.pmsm_plots.fig4_4", "replication.figures.pmsm_plots.fig4_5",
+    "replication.figures.pmsm_plots.fig4_6", "replication.figures.pmsm_plots.fig4_7",
+    "replication.figures.pmsm_plots.fig4_8", "replication.figures.style.add_collected",
+    "replication.figures.style.pdf_path", "replication.figures.style.save", "replication.figures.style.svg_path",
+    "replication.figures.style.take_collected", "replication.observers.descriptor_corollaries.applies",
+    "replication.observers.descriptor_corollaries.corollary1_printed",
+    "replication.observers.descriptor_corollaries.corollary2_printed",
+    "replication.observers.descriptor_corollaries.corollary3_printed",
+    "replication.observers.descriptor_corollaries.corrected_special_case_1_2",
+    "replication.observers.descriptor_corollaries.q_matrices",
+    "replication.observers.descriptor_corollaries.unknown_input_parts", "replication.parallel.default_jobs",
+    "replication.parallel.draw_schematic", "replication.parallel.in_parallel", "replication.parallel.run_example",
+    "replication.parallel.run_symbolic", "replication.random_systems.descriptor",
+    "replication.random_systems.full_row_rank", "replication.random_systems.functional",
+    "replication.random_systems.neutral", "replication.random_systems.unknown_input",
+    "replication.random_systems.unknown_input_system", "replication.report.known_ids", "replication.report.page_of",
+    "replication.report.render", "replication.report_links.anchors_of", "replication.report_text.sentence_end_ok",
+    "replication.report_text.wrap_prose", "replication.simulate.bench.bench_ours",
+    "replication.simulate.bench.bench_solve_ivp", "replication.simulate.bench.markdown",
+    "replication.simulate.bench_pmsm.integrator_markdown", "replication.simulate.bench_pmsm.own_steps_rows",
+    "replication.simulate.bench_pmsm.sliding_rows", "replication.simulate.neutral_dde.difference_operator_radius",
+    "replication.simulate.neutral_dde.simulate_neutral", "replication.simulate.sliding.hold_off_surfaces",
+    "replication.simulate.sliding.simulate_sliding", "replication.simulate.sliding.solve_sign_inclusion",
+    "symbolic.appa_srm.convergence_pair", "symbolic.appa_srm.error_function_sign", "symbolic.appa_srm.position_error",
+    "symbolic.appa_srm.sliding_dynamics", "symbolic.appa_srm.steps", "symbolic.appa_srm.velocity_error",
+    "symbolic.appa_srm.velocity_error_reduced", "symbolic.ch2_darouach.eq_2_32_to_2_35",
+    "symbolic.ch2_darouach.eq_2_36_to_2_43", "symbolic.ch2_darouach.family", "symbolic.ch2_darouach.steps",
+    "symbolic.ch2_functional_observer.eq_2_15_to_2_22", "symbolic.ch2_functional_observer.eq_2_23_to_2_25",
+    "symbolic.ch2_functional_observer.eq_2_26_to_2_31", "symbolic.ch2_functional_observer.steps",
+    "symbolic.ch3_error_dynamics.eq_3_14a", "symbolic.ch3_error_dynamics.eq_3_21", "symbolic.ch3_error_dynamics.steps",
+    "symbolic.ch3_error_dynamics.theorem1_bound", "symbolic.ch3_theorem2.eq_3_26_to_3_30",
+    "symbolic.ch3_theorem2.eq_3_31_to_3_40", "symbolic.ch3_theorem2.eq_3_43_to_3_50",
+    "symbolic.ch3_theorem2.eq_3_55_to_3_62", "symbolic.ch3_theorem2.equiv_3_24_3_41",
+    "symbolic.ch3_theorem2.equiv_3_25_3_51", "symbolic.ch3_theorem2.example", "symbolic.ch3_theorem2.family",
+    "symbolic.ch3_theorem2.random_family", "symbolic.ch3_theorem2.steps", "symbolic.ch3_theorem2.tilde_cond1",
+    "symbolic.ch4_error_dynamics.eq_4_13", "symbolic.ch4_error_dynamics.eq_4_15_4_21",
+    "symbolic.ch4_error_dynamics.steps", "symbolic.ch4_theorems.eq_4_24_to_4_44", "symbolic.ch4_theorems.family",
+    "symbolic.ch4_theorems.random_family", "symbolic.ch4_theorems.reduction_4_51",
+    "symbolic.ch4_theorems.reduction_4_52", "symbolic.ch4_theorems.steps", "symbolic.ch4_theorems.theorem2",
+    "symbolic.ch4_theorems.theorem3", "symbolic.ch5_lmi.lmi_step", "symbolic.ch5_lmi.lyapunov_step",
+    "symbolic.ch5_lmi.steps", "symbolic.ch5_observer.eq_5_31_to_5_37", "symbolic.ch5_observer.eq_5_38_to_5_40",
+    "symbolic.ch5_observer.eq_5_41_to_5_42", "symbolic.ch5_observer.eq_5_43_to_5_47",
+    "symbolic.ch5_observer.eq_5_9_to_5_13", "symbolic.ch5_observer.pi_family", "symbolic.ch5_observer.steps",
+    "symbolic.ch6_corollaries.corollary_1", "symbolic.ch6_corollaries.corollary_1_printed",
+    "symbolic.ch6_corollaries.corollary_2", "symbolic.ch6_corollaries.corollary_3",
+    "symbolic.ch6_corollaries.special_case_1", "symbolic.ch6_corollaries.special_case_1_literal",
+    "symbolic.ch6_corollaries.special_case_2", "symbolic.ch6_corollaries.steps", "symbolic.ch6_error_dynamics.eq_6_12",
+    "symbolic.ch6_error_dynamics.eq_6_14", "symbolic.ch6_error_dynamics.eq_6_20",
+    "symbolic.ch6_error_dynamics.eq_6_6_to_6_8", "symbolic.ch6_error_dynamics.steps",
+    "symbolic.ch6_error_dynamics.theorem1_bound", "symbolic.ch6_theorem2.cond2_equiv",
+    "symbolic.ch6_theorem2.cond2_printed", "symbolic.ch6_theorem2.eq_6_25", "symbolic.ch6_theorem2.eq_6_26_to_6_29",
+    "symbolic.ch6_theorem2.eq_6_30_to_6_41", "symbolic.ch6_theorem2.eq_6_42_to_6_47",
+    "symbolic.ch6_theorem2.eq_6_49_to_6_51", "symbolic.ch6_theorem2.eq_6_55_to_6_57",
+    "symbolic.ch6_theorem2.equiv_6_23_6_48", "symbolic.ch6_theorem2.family", "symbolic.ch6_theorem2.printed_6_48_lhs",
+    "symbolic.ch6_theorem2.printed_cond2_lhs", "symbolic.ch6_theorem2.random_family", "symbolic.ch6_theorem2.steps",
+    "symbolic.ch6_theorem2.thm2_iff", "symbolic.modules_of", "symbolic.run_all", "symbolic.run_modules",
+})
+
+MEMBERS = public_members()
+
+
+def test_the_module_walk_finds_every_public_module():
+    assert {"replication", "replication.observers.neutral", "replication.observers.descriptor",
+            "replication.figures.fig1_1", "replication.examples.ch4_pmsm", "symbolic.ch3_theorem2"} <= set(MODULES)
+    assert not [m for m in MODULES if "._" in m], "private modules are not public API"
+    assert len(MODULES) > 120 and len(MEMBERS) > 300
+
+
+def test_the_undocumented_list_names_only_public_members():
+    assert UNDOCUMENTED <= {q for q, _ in MEMBERS}, sorted(UNDOCUMENTED - {q for q, _ in MEMBERS})
+
+
+@pytest.mark.parametrize("modname", MODULES)
+def test_public_module_declares_all_and_every_name_exists(modname):
+    mod = importlib.import_module(modname)
+    names = getattr(mod, "__all__", None)
+    assert names is not None, f"{modname} has no __all__"
+    assert isinstance(names, (list, tuple)) and all(isinstance(n, str) for n in names), f"{modname}.__all__"
+    assert len(set(names)) == len(names), f"{modname}.__all__ repeats {[n for n in names if names.count(n) > 1]}"
+    missing = [n for n in names if not hasattr(mod, n)]
+    assert not missing, f"{modname}.__all__ names what the module does not have: {missing}"
+
+
+@pytest.mark.parametrize("qualname,obj", [
+    pytest.param(q, o, marks=pytest.mark.xfail(strict=True, reason="issue 19: found undocumented by the module walk"))
+    if q in UNDOCUMENTED else (q, o) for q, o in MEMBERS], ids=[q for q, _ in MEMBERS])
+def test_public_name_is_documented(qualname, obj):
+    gaps = documentation_gaps(qualname, obj)
+    assert not gaps, "; ".join(gaps)
 
 
 @pytest.mark.parametrize("modname", CHAPTER_MODULES)

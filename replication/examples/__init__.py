@@ -1,5 +1,8 @@
 """The thesis' worked examples, one module each: data → design → simulations → claims."""
 
+__all__ = ["CHAPTERS", "DERIVED"]
+
+
 #: chapter id -> module with run() -> ChapterResult
 CHAPTERS = {
     "ch1": "replication.examples.ch1_trajectories",

@@ -17,6 +17,11 @@ from ..observers import luenberger, utkin
 from ..tolerances import SLIDING_ZERO
 from ._common import Assumption, ChapterResult, FigureSpec
 
+__all__ = ["E0", "T_END", "luenberger_design", "winding", "winding_form", "spiral_stats", "observed_plant_check",
+           "utkin_design", "utkin_errors", "closed_form_reaching_time", "sign_changes", "explicit_euler", "utkin_stats",
+           "run"]
+
+
 #: the double integrator θ'' = u: position θ = x1 measured, velocity ω = x2 estimated
 A = np.array([[0.0, 1.0], [0.0, 0.0]])
 B = np.array([[0.0], [1.0]])

@@ -23,6 +23,12 @@ from ..tolerances import POLE_RTOL, SLIDING_ZERO
 from . import _baseline_derivations as der
 from ._common import Assumption, campaign_line
 
+__all__ = ["MIN_ORDER", "ASSUMPTIONS", "random_plant", "random_poles", "exact_observable", "observability_index",
+           "derivation_claim", "placement_campaign", "lemma_campaign", "index_campaign", "reduced_order_run",
+           "utkin_check", "utkin_campaign", "utkin_observer_vs_error", "ch2_baseline_recomputed",
+           "ch2_baseline_findings"]
+
+
 #: seed and sizes of the campaigns (deterministic report)
 CAMPAIGN_SEED = 2008
 LEMMA_COUNT, PLACEMENT_COUNT, INDEX_COUNT, UTKIN_COUNT = 300, 80, 200, 12

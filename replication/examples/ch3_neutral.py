@@ -22,6 +22,10 @@ from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond
                       error_simulation, exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, n_block_claims,
                       p_rank_finding, sliding_claims)
 
+__all__ = ["DATA", "GAMMA1", "E0", "TAU", "PHI", "u", "system", "plant_simulation", "neutral_chain_root",
+           "theorem_campaign", "thesis_design", "run", "design_claims", "theorem_claims", "rho_of", "findings"]
+
+
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
             B=[[1], [1]], C=[[1, 0]], L=[[1, 0], [1, 1]])

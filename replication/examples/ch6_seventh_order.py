@@ -19,6 +19,11 @@ from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond
                       exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, n_block_claims,
                       p_rank_finding, sliding_claims)
 
+__all__ = ["GAMMA1", "E0", "u", "d_unknown", "system", "theorem_campaign", "corollary_campaign", "fmt_system",
+           "plant_simulation", "thesis_design", "run", "design_claims", "theorem_claims", "corollary_claims",
+           "findings", "standing_counterexample"]
+
+
 #: §6.4: A, B, C, E, L as printed
 DATA = dict(
     A=[[-2, 4, -1, 7, 0, -1, -3], [1, -5, 0, -3, -1, -2, -1], [-1, -7, 0, -8, -1, 1, 3], [0, -6, -2, -4, -2, -2, -1]],

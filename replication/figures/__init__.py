@@ -7,6 +7,9 @@ from __future__ import annotations
 
 import importlib
 
+__all__ = ["REGISTRY", "SCHEMATICS", "make"]
+
+
 #: figure name -> (chapter, module)
 REGISTRY = {
     "fig1_3": ("ch1", "replication.figures.fig1_3"),

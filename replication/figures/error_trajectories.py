@@ -5,6 +5,9 @@ import numpy as np
 
 from . import style
 
+__all__ = ["plot_error_trajectories", "plot_full_simulation"]
+
+
 #: floor of the log-scale error plots: exact zeros (e_y after reaching) are drawn there
 LOG_FLOOR = 1e-17
 

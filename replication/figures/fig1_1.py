@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Open-Loop System Configuration"
 NOTE = ("The plant (2.8)-(2.9) driven by u(t) with output y(t), and an observer (state reconstructor) "
         "driven by both u(t) and y(t) producing the estimate x\u0302(t), as §1.1 describes; the text "

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Closed-Loop Observer-based Control System"
 NOTE = ("The loop of §1.1: the plant (2.8)-(2.9) driven by u(t); the observer, driven by u(t) and y(t), "
         "gives x\u0302(t), and the gain F closes the loop with u(t) = F x\u0302(t) in place of the "

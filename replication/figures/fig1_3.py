@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import style
 
+__all__ = ["THESIS_CAPTION", "make"]
+
+
 THESIS_CAPTION = "Luenberger Observer Error Trajectory"
 
 

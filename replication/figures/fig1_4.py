@@ -5,6 +5,9 @@ import numpy as np
 
 from . import style
 
+__all__ = ["THESIS_CAPTION", "make"]
+
+
 THESIS_CAPTION = "The Utkin Observer Error Trajectory"
 #: the zoom of the last panel: from this long before t_s to this long after (s), and its
 #: height in units of the forward-Euler chattering amplitude after t_s

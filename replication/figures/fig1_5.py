@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Block Diagram of the Observer Based Motor Drive"
 NOTE = ("The drive of §1.5.1 (after its reference [7]): the controller's commutation logic switches the "
         "power converter that feeds the SRM phases, the SRM drives the hydraulic brake actuator (load "

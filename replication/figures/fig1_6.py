@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Block Diagram of the SRM Sliding Mode Observer"
 NOTE = ("The observer (1.7)-(1.8): the phase flux λ_n from the measured v_n, i_n by (1.6) is compared "
         "with the model flux λ\u0302_n(i_n, θ\u0302) of (A.11); the error function e_f of (A.9), with "

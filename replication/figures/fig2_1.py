@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Observation of the Entire State Vector"
 NOTE = ("The free plant x' = Ax with the single output y = a'x (2.2) (printed garbled as "
         "'x' = Ax - ay = a'x') drives the observer z' = Bz + by (2.3); with B = A - ba' (2.6), i.e. T = I "

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Feedback Control Law $Lx$ Implemented by a Functional Observer"
 NOTE = ("The plant (2.8)-(2.9) and the functional observer (2.11)-(2.12), driven by u and y, whose output "
         "z\u0302 estimates Lx (2.10), (2.13) and is fed straight back as u = z\u0302, the law u = Lx "

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Exploded View of Darouach Functional Observer"
 NOTE = ("The three areas the text of §2.2.3 names: blue, the system dynamics x' = Ax + Bu, y = Cx "
         "(2.8)-(2.9); red, the observer state w' = Nw + Jy + Hu (2.44); and the summing junction at the "

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Schematic of a Reduced-Order Observer"
 NOTE = ("The partitioned plant (2.46) with y = x_m (2.47) and the reduced-order observer "
         "z' = Fz + Gy + Hu (2.53d), F, G, H from (2.54); the unmeasured states are read off as "

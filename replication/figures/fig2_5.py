@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Distributed Control Systems"
 NOTE = ("The setting of §2.3.1: sensors, plant/actuators and controller at different places; each sensor "
         "sends its measurement y_i,t in its own packet over the wireless network, where packets can be "

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Observer Based State Feedback Control Configuration"
 NOTE = ("The closed-loop test of §2.3.5 (after its reference [48]): a profile generator gives the desired "
         "state trajectory (trapezoidal profile), the state feedback controller (designed by the separation "

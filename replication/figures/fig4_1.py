@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = "Complete simulation model in block diagram form"
 NOTE = ("The closed loop as this project simulates it (§4.4.5): a PI speed controller acting on "
         "ω_ref − ω\u0302 gives i_q,ref (i_d,ref = 0); PI current controllers give u'_d, u'_q; the decoupling "

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 from . import schematic, style
 
+__all__ = ["THESIS_CAPTION", "NOTE", "draw_loop", "make"]
+
+
 THESIS_CAPTION = ("Block Diagram of ideal sliding mode control loop. A discontinuous controller forces the "
                   "output $x(t)$ of the plant to exactly track the desired trajectory $x_d(t)$. No "
                   "chattering occurs since the control loop is free of unmodelled dynamics")

@@ -4,6 +4,9 @@ from __future__ import annotations
 from . import schematic, style
 from .figC_1 import draw_loop
 
+__all__ = ["THESIS_CAPTION", "NOTE", "make"]
+
+
 THESIS_CAPTION = ("Control loop with actuator dynamics in ideal control design. Sliding mode does not occur "
                   "since the actuator dynamics are excited by the fast switching of the discontinuous "
                   "controller, leading to chattering in the loop")

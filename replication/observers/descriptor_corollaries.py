@@ -34,6 +34,9 @@ from .backends import FloatOps
 from .partition import partition_L
 from .descriptor import solve_Au
 
+__all__ = ["unknown_input_parts", "applies", "corollary1_printed", "corollary2_printed", "q_matrices",
+           "corollary3_printed", "corrected_special_case_1_2"]
+
 
 def unknown_input_parts(sys: DescriptorSystem, rtol=None):
     """n, q, C̄, W of (6.1), or InvalidSystem if E is not [I_n 0]."""

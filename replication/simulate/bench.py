@@ -13,6 +13,9 @@ from scipy.integrate import solve_ivp
 
 from .sliding import simulate_sliding
 
+__all__ = ["bench_ours", "bench_solve_ivp", "markdown"]
+
+
 N = np.array([[0.0, 0.0], [4.5, -4.0]])
 GAM = np.array([[-0.3], [0.0]])
 K = np.array([[1.0, 0.0]])

@@ -23,6 +23,8 @@ from scipy.integrate import solve_ivp
 from ..errors import InvalidSystem
 from ..tolerances import DDE_ATOL, DDE_RTOL, TIME_RTOL
 
+__all__ = ["NeutralSolution", "simulate_neutral", "difference_operator_radius"]
+
 
 @dataclass
 class _Piece:

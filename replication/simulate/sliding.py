@@ -35,6 +35,9 @@ import scipy.optimize
 from ..tolerances import (ARRIVAL_XTOL, EPS, GRID_ROUNDING, ON_SURFACE_RTOL, SIGN_INTERIOR, START_ON_SURFACE_RTOL,
                           TIME_RTOL)
 
+__all__ = ["SlidingResult", "solve_sign_inclusion", "hold_off_surfaces", "simulate_sliding"]
+
+
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(6)
 _GL_NODES = (_GL_NODES + 1) / 2  # on [0, 1]
 _GL_WEIGHTS = _GL_WEIGHTS / 2
