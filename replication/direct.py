@@ -84,24 +84,26 @@ def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], 
 
     Unknowns are p-row matrices; vec is column-major.  Returns solvability, the
     particular N and the null-space directions of its N22 block.
+
+    Parameters
+    ----------
+    p : int
+        Rows of every unknown.
+    equations : list of (terms, R)
+        Each equation Σ_j X_{u_j} Y_j = R, with ``terms`` a list of (unknown's name, Y_j).
+    unknown_shapes : dict[str, (int, int)]
+        Every unknown's shape (one of them ``"N"``).
+    r_tilde : int
+        r̃: N22 is the block of N below and right of row and column r̃.
+
+    Returns
+    -------
+    DirectSolution
+        Solvability (least-squares residual at most DIRECT_RTOL relative to the stacked system), the
+        particular solution, N and the null-space directions of its N22 block.
     """
     names = list(unknown_shapes)
-    offs, o = {}, 0
-    for nm in names:
-        offs[nm] = o
-        o += int(np.prod(unknown_shapes[nm]))
-    rows, rhs = [], []
-    for terms, R in equations:
-        R = np.asarray(R, dtype=float)
-        block = np.zeros((R.size, o))
-        for nm, Y in terms:
-            Y = np.asarray(Y, dtype=float)
-            c = unknown_shapes[nm][1]
-            block[:, offs[nm]:offs[nm] + p * c] += np.kron(Y.T, np.eye(p))
-        rows.append(block)
-        rhs.append(R.reshape(-1, order="F"))
-    Amat = np.vstack(rows)
-    b = np.concatenate(rhs)
+    Amat, b, offs = _assemble(p, equations, unknown_shapes)
     sol, *_ = np.linalg.lstsq(Amat, b, rcond=None)
     scale = max(1.0, np.linalg.norm(Amat, 2), np.linalg.norm(b))
     res = float(np.max(np.abs(Amat @ sol - b))) if b.size else 0.0

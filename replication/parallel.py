@@ -20,6 +20,13 @@ MAX_JOBS = 4
 def run_example(modname: str, draw=None):
     """One chapter's ``run()``, and its figures when ``draw`` = (out_root, review) is given.
 
+    Parameters
+    ----------
+    modname : str
+        The chapter's module (a value of ``examples.CHAPTERS``).
+    draw : (path, bool), optional
+        Where to draw its figures and whether to keep them for the review PDF; None: no figures.
+
     Returns
     -------
     ((ChapterResult, list of (str, bytes or None), float), float)
@@ -37,7 +44,22 @@ def run_example(modname: str, draw=None):
 
 
 def draw_schematic(name: str, out_root, review: bool):
-    """A block-diagram figure (drawn from its description, no chapter result)."""
+    """A block-diagram figure (drawn from its description, no chapter result).
+
+    Parameters
+    ----------
+    name : str
+        The figure's name (``fig1_1``, …).
+    out_root : path
+        The output directory (``figures/pdf``, ``figures/svg`` below it).
+    review : bool
+        Keep the pickled figure for the review PDF.
+
+    Returns
+    -------
+    ((str, bytes or None), float)
+        As for :func:`run_example`'s figures; then the seconds of the task.
+    """
     t0 = time.perf_counter()
     return _draw(name, None, out_root, review), time.perf_counter() - t0
 
@@ -61,7 +83,18 @@ def _draw(name: str, result, out_root, review: bool):
 
 def run_symbolic(modules=None):
     """The symbolic re-derivations of ``modules`` (default: all) as ``Step.as_dict()`` records
-    (``symbolic`` package; None when it is not installed)."""
+    (``symbolic`` package; None when it is not installed).
+
+    Parameters
+    ----------
+    modules : list of str, optional
+        Modules of ``symbolic.MODULES``; None: all of them.
+
+    Returns
+    -------
+    (list of dict or None, float)
+        The steps' records and the seconds spent.
+    """
     t0 = time.perf_counter()
     try:
         import symbolic
@@ -72,7 +105,12 @@ def run_symbolic(modules=None):
 
 
 def default_jobs() -> int:
-    """Worker processes for ``replicate``: the machine's cores, at most MAX_JOBS."""
+    """Worker processes for ``replicate``: the machine's cores, at most MAX_JOBS.
+
+    Returns
+    -------
+    int
+    """
     import os
 
     return max(1, min(MAX_JOBS, os.cpu_count() or 1))
@@ -86,6 +124,20 @@ def in_parallel(tasks, jobs: int, progress=None) -> list:
     label or a value of None).  Tasks are submitted in the order given, so the longest should come first.
     Workers are forked where the platform allows it (they inherit the imported modules), else
     spawned; every argument and value is pickled either way.
+
+    Parameters
+    ----------
+    tasks : list of (label, callable, tuple)
+        The tasks.
+    jobs : int
+        Worker processes (1: run inline).
+    progress : callable, optional
+        ``progress(text, seconds)``, called as each task finishes.
+
+    Returns
+    -------
+    list
+        The tasks' values, in task order.
     """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed

@@ -67,7 +67,18 @@ KIND_ORDER = ("false statement", "data error", "proof gap", "inconsistency", "ty
 
 
 def page_of(part_id: str) -> str:
-    """The page of a part, relative to REPORT.md's directory."""
+    """The page of a part, relative to REPORT.md's directory.
+
+    Parameters
+    ----------
+    part_id : str
+        A chapter or appendix id (``ch4``, ``appb``, …) or a page name (``errata``).
+
+    Returns
+    -------
+    str
+        ``report/<part_id>.md``.
+    """
     return f"report/{part_id}.md"
 
 
@@ -605,13 +616,36 @@ def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaig
 
 
 def render(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaign: dict | None = None) -> str:
-    """REPORT.md alone (the front page of :func:`render_pages`, which checks every page)."""
+    """REPORT.md alone (the front page of :func:`render_pages`, which checks every page).
+
+    Parameters
+    ----------
+    chapters, symbolic_steps, bench_link, campaign
+        As for :func:`render_pages`.
+
+    Returns
+    -------
+    str
+        The text of REPORT.md.
+    """
     return render_pages(chapters, symbolic_steps, bench_link, campaign)[FRONT]
 
 
 def known_ids(by_chapter, results) -> set[str]:
     """Every id a report may mention: claims (all chapters' files and the derivation steps),
-    assumptions of the chapters run, and the readings."""
+    assumptions of the chapters run, and the readings.
+
+    Parameters
+    ----------
+    by_chapter : dict
+        Chapter id -> the verdicts of its claims.
+    results : list of ChapterResult
+        The chapters run (their assumptions and findings).
+
+    Returns
+    -------
+    set of str
+    """
     ids = {v.id for ver in by_chapter.values() for v in ver}
     from .claims.readings import READINGS
 

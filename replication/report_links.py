@@ -21,7 +21,17 @@ MENTION = re.compile(r"\b((?:ch\d|app[a-c]|ch2_comparison|beyond)\.[A-Za-z0-9_.]
 
 
 def anchors_of(text: str) -> set[str]:
-    """The anchors a page defines (``<a id="..."></a>``)."""
+    """The anchors a page defines (``<a id="..."></a>``).
+
+    Parameters
+    ----------
+    text : str
+        A Markdown page.
+
+    Returns
+    -------
+    set of str
+    """
     return set(_ANCHOR.findall(text))
 
 

@@ -36,7 +36,19 @@ def _balanced(s: str) -> bool:
 
 def sentence_end_ok(text: str, end: int) -> bool:
     """Whether ``text[:end]`` ends a sentence: a terminator not after an abbreviation, followed
-    by the start of a sentence, with every bracket, code span and bold mark closed."""
+    by the start of a sentence, with every bracket, code span and bold mark closed.
+
+    Parameters
+    ----------
+    text : str
+        The paragraph.
+    end : int
+        The candidate end of a sentence (an index into ``text``).
+
+    Returns
+    -------
+    bool
+    """
     head = text[:end].rstrip(")]”’\"'")
     if not head or head[-1] not in ".!?":
         return False
@@ -80,7 +92,18 @@ _RISKY_START = re.compile(r"^(?:[-+*#>|=<~`]|\d+[.)](?:\s|$))")
 
 def wrap_prose(page: str) -> str:
     """Wrap every prose line longer than :data:`MAX_LINE` at :data:`WRAP_WIDTH` (list items keep
-    their indentation); tables, headings and the inside of ``<details>`` are left as they are."""
+    their indentation); tables, headings and the inside of ``<details>`` are left as they are.
+
+    Parameters
+    ----------
+    page : str
+        A whole Markdown page.
+
+    Returns
+    -------
+    str
+        The page with its prose wrapped.
+    """
     out, depth = [], 0
     for line in page.split("\n"):
         opens = line.count("<details>")

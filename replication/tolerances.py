@@ -169,6 +169,12 @@ DDE_RTOL, DDE_ATOL = 1e-12, 1e-13
 #: Tolerances of reference ODE solutions of smooth plant dynamics (solve_ivp DOP853):
 #: the same reasoning as for the neutral integrator.
 ODE_RTOL, ODE_ATOL = 1e-12, 1e-13
+#: The absolute tolerance (with ODE_RTOL) of a reference solution that other computations are
+#: measured against rather than shown: the plant that drives Chapter 2's observer run
+#: (``examples.ch2_baselines``, compared to SIM_AGREE) and the Radau reference of the integrator
+#: benchmark (``simulate.bench_pmsm``); a decade below ODE_ATOL so the reference's own error stays
+#: below the errors compared with it.
+REFERENCE_ATOL = 1e-14
 #: A reaching time t_s satisfies Theorem 1's bound when t_s ≤ bound·(1 + BOUND_SLACK):
 #: both are computed in floating point from the same trajectory (rounding ~1e-15 s).
 BOUND_SLACK = 1e-9
@@ -217,6 +223,43 @@ PERF_DIVERGED = 1e3
 #: Two observers' errors are "comparable" when the larger is at most this multiple of the
 #: smaller; beyond it one is better (the 50 % of ``ch2_comparison``'s "roughly the same").
 PERF_COMPARABLE_RATIO = 1.5
+
+# ------------------------------------------------------ the worked examples' own checks
+#: Chapter 1 (``examples.ch1_trajectories``), "the norm decays": ||e(t)|| <= κ(V) exp(α t) ||e(0)||
+#: (α = max Re eig F, κ the condition number of F's eigenvector matrix) must hold at every sample up
+#: to this rounding slack.
+ENVELOPE_SLACK = 1e-9
+#: Chapters 1 and 2 (``examples.ch1_trajectories``, ``examples.ch2_baselines``): the implicit scheme
+#: holds σ constant over each step, so the computed sliding motion differs from (2.74) by O(h^p);
+#: halving h must shrink the deviation by 2^MIN_ORDER at least (a first-order scheme gives 2,
+#: second-order 4; 1.5 separates a convergent O(h^2) error from one that does not vanish), unless it
+#: is already at rounding level ROUNDING_FLOOR.
+MIN_ORDER, ROUNDING_FLOOR = 1.5, 1e-12
+#: Chapter 2 (``examples.ch2_baselines``): the discrete equivalent control M σ_k is the average of
+#: A21 x̄1 + A22 ȳ over the step, so it differs from the end value A21 x̄1(t_k) by at most
+#: (h/2) max|d/dt A21 x̄1| to first order; the check allows twice that (second-order terms and the
+#: first step after t_s).
+VEQ_SLACK = 2.0
+#: Chapter 2 (``examples.ch2_baselines``): the explicit plant/observer run is compared with the error
+#: equation to this accuracy (dense output of solve_ivp at ODE_RTOL is the limiting error).
+SIM_AGREE = 1e-7
+#: Chapter 4 (``examples.ch4_design``): the scale of an error in an entry printed as an exact integer
+#: (0, 1): the printed-model fit must hit it to rounding.
+FIT_STRUCTURAL = 1e-6
+#: Chapter 4 (``examples.ch4_design``): singular values of the fit's Jacobian below this fraction of
+#: the largest count as a flat direction.
+FIT_RANK_RTOL = 1e-8
+#: Chapter 4 (``examples.ch4_drive``): the saw-tooth band of a sampled relay is proportional to the
+#: step: halving h halves it to within this fraction (it is one switching cycle of the discrete map,
+#: not an exact constant).
+SAWTOOTH_SCALING_RTOL = 0.05
+#: Beyond the thesis (``examples.beyond_sampled``): relative accuracy of the bisection for the step at
+#: which the naive speed error stops being negligible.
+BISECT_REL = 1e-3
+#: ``simulate.discrete_sliding.ell1_gain`` sums ‖N22^j N21‖ until ‖N22^J‖∞ ≤ this, then bounds the
+#: tail geometrically (Σ_{j ≥ J} ≤ S_J ‖N22^J‖ / (1 − ‖N22^J‖)): a factor 2 of slack at most, J stays
+#: small.
+ELL1_TAIL_FACTOR = 0.5
 
 # -------------------------------------------------------------- display
 #: Values below this in magnitude are printed as 0 (they are rounding of exact zeros).

@@ -42,6 +42,8 @@ def instances():
 
 
 def eq_2_32_to_2_35():
+    """(2.32)-(2.35), (2.41): N = P A L+ - K C L+ and P Abar = K Cbar (the derivation step
+    ``ch2.darouach_2_32_2_35``)."""
     o = Outcome()
     S = Identity(n) - Lp * L
     J = K + N * E
@@ -64,6 +66,8 @@ def eq_2_32_to_2_35():
 
 
 def eq_2_36_to_2_43():
+    """Lemma 1, (2.36)-(2.43): (2.36) <=> solvability, (2.37) <=> (F, G) detectable (the derivation step
+    ``ch2.darouach_lemma1``)."""
     o = Outcome()
     o.zero(red.symbolic_general_solution(True), "(2.41) solves [E K] Sigma = L Abar under (2.36)")
     o.zero(red.symbolic_N22_substitution(), "N = F - Z G (2.38)-(2.40)")

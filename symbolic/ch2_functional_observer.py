@@ -21,6 +21,7 @@ R14c = Rule.of("(2.14c): E C = L - D P", E * C, L - D * P)
 
 
 def eq_2_15_to_2_22():
+    """(2.15)-(2.22): e = w - P x satisfies e' = N e (the derivation step ``ch2.error_dynamics``)."""
     o = Outcome()
     e_dot = (N * w + J * C * x + H * u) - P * (A * x + B * u)
     o.zero(zero_test(e_dot - N * (w - P * x), [R14a, R14b]), "(2.17)-(2.20)")
@@ -39,6 +40,7 @@ def eq_2_15_to_2_22():
 
 
 def eq_2_23_to_2_25():
+    """(2.23)-(2.25): e_z = D(w - P x) (the derivation step ``ch2.functional_error``)."""
     o = Outcome()
     o.zero(zero_test(D * w + E * C * x - L * x - D * (w - P * x), [R14c]), "(2.24)-(2.25)")
     return make_step(
@@ -48,6 +50,7 @@ def eq_2_23_to_2_25():
 
 
 def eq_2_26_to_2_31():
+    """(2.26)-(2.31): closed loop with u = D w + E y (the derivation step ``ch2.closed_loop``)."""
     o = Outcome()
     xdot = A * x + B * (D * w + E * C * x)  # u = zhat = D w + E y
     o.zero(zero_test(xdot - ((A + B * L) * x + B * D * (w - P * x)), [R14c]), "(2.27)-(2.29)")

@@ -51,6 +51,7 @@ def eq_3_12():
 
 
 def eq_3_14a():
+    """(3.13), (3.14a): partitioned error dynamics (the derivation step ``ch3.error_partition``)."""
     o = Outcome()
     o.nonzero(se.sign_typo_residual(), "(3.14a) vs (3.7)")
     J, C = Matrix([[1]]), Matrix([[1, 0]])
@@ -65,6 +66,7 @@ def eq_3_14a():
 
 
 def eq_3_21():
+    """(3.15)-(3.21): error dynamics under (3.16)-(3.19) (the derivation step ``ch3.sliding_dynamics``)."""
     o = Outcome()
     first, second = se.sliding_partition(delay=True)
     o.zero(first, "eps_dot = N e + Gamma sgn")
@@ -77,6 +79,8 @@ def eq_3_21():
 
 
 def theorem1_bound():
+    """Theorem 1, (3.20): reaching-time bound t_s <= ||e_y(0)||/eta (the derivation step
+    ``ch3.thm1_reaching_bound``)."""
     o = Outcome()
     o.require(se.reaching_time_identity(), "d||e_y||/dt = e_y^T e_y'/||e_y||")
     printed, corrected = se.printed_bound_shape_errors()

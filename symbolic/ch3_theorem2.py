@@ -101,6 +101,8 @@ def _summary():
 
 
 def eq_3_26_to_3_30():
+    """(3.26)-(3.30): A = (E - Ebar) A_u, (3.27) and post-multiplication by S (the derivation step
+    ``ch3.eq_3_26_3_30``)."""
     o = Outcome()
     E, Ebar, Iu = MatrixSymbol("E", n, W2), MatrixSymbol("Ebar", n, W2), MatrixSymbol("I_u", n, W2)
     Au, A, C, L = MatrixSymbol("Au", W2, W2), MatrixSymbol("A", n, W2), MatrixSymbol("C", r, W2), MatrixSymbol("L", p, W2)
@@ -126,6 +128,8 @@ def eq_3_26_to_3_30():
 
 
 def eq_3_31_to_3_40():
+    """(3.31)-(3.40): augmented equations [M_i T_i P_i J_di] Sigma = Psi_i (the derivation step
+    ``ch3.eq_3_31_3_40``)."""
     o = Outcome()
     C, Au, S2 = MatrixSymbol("C", r, W2), MatrixSymbol("Au", W2, W2), MatrixSymbol("S2", W2, W2)
     Ebar, Ad, E = MatrixSymbol("Ebar", n, W2), MatrixSymbol("Ad", n, W2), MatrixSymbol("E", n, W2)
@@ -153,6 +157,7 @@ def eq_3_31_to_3_40():
 
 
 def equiv_3_24_3_41():
+    """(3.24), (3.41), (3.42), NOTE: Condition 1 <=> (3.41) <=> (3.42) (the derivation step ``ch3.equiv_3_24_3_41``)."""
     o = Outcome()
     o.zero(red.symbolic_right_inverse(), "post-multiplier full row rank")
     o.zero(red.symbolic_G_row(), "S11 columns removed by G")
@@ -176,6 +181,7 @@ def equiv_3_24_3_41():
 
 
 def eq_3_43_to_3_50():
+    """(3.43)-(3.50): blocks N_ij and N22 = N'22 - Z2 N''22 (the derivation step ``ch3.eq_3_43_3_50``)."""
     o = Outcome()
     o.zero(red.symbolic_general_solution(True), "(3.48) solves (3.39) under (3.24)")
     o.nonzero(red.symbolic_general_solution(False), "(3.48) needs (3.24)")
@@ -193,6 +199,7 @@ def eq_3_43_to_3_50():
 
 
 def equiv_3_25_3_51():
+    """(3.25), (3.51)-(3.54): Condition 2 <=> (N'22, N''22) detectable (the derivation step ``ch3.equiv_3_25_3_51``)."""
     o = Outcome()
     o.zero(red.symbolic_srow_times_T(), "[sL2 - L2Au, 0, -L2] T")
     o.zero(red.symbolic_G_row(), "S11 columns")
@@ -237,6 +244,7 @@ def equiv_3_25_3_51():
 
 
 def eq_3_55_to_3_62():
+    """(3.55)-(3.62): F_ij, G_j and N_ij = F_ij - Z_i G_j (the derivation step ``ch3.eq_3_55_3_62``)."""
     o = Outcome()
     for F in instances():
         F22 = F.top[0] * F.S12 - F.Psi2 * F.Sigma_pinv * F.Phi
@@ -251,6 +259,7 @@ def eq_3_55_to_3_62():
 
 
 def example():
+    """Section 3.4, (3.16)-(3.19): numerical example: P, F22, G2, F21, G1 (the derivation step ``ch3.example_P``)."""
     o = Outcome()
     F = example_family()
     d = F.data

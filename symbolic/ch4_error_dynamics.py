@@ -13,6 +13,8 @@ CH = "ch4"
 
 
 def eq_4_13():
+    """(4.1)-(4.13): error dynamics e_dot = N e + (PA - NP - JC)x + (PB - H)u + PDv - Gamma sgn (the derivation
+    step ``ch4.error_dynamics``)."""
     o = Outcome()
     o.zero(se.unknown_input_e_dot(nonlinear=False), "(4.13)")
     o.zero(se.sliding_surface(+1, e_is_zhat_minus_z=False), "(4.12) K e = G y - K zhat")
@@ -34,6 +36,7 @@ def eq_4_13():
 
 
 def eq_4_15_4_21():
+    """(4.14)-(4.23): partitioned error dynamics under (4.17)-(4.19) (the derivation step ``ch4.sliding_dynamics``)."""
     o = Outcome()
     N, P, A, J, C, H, B, D = se.N, se.P45, se.A45, se.J, se.C45, se.H, se.B45, se.D45
     rules = [Rule.of("(4.17): P A = N P + J C", P * A, N * P + J * C), Rule.of("(4.18): H = P B", H, P * B),

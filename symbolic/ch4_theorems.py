@@ -65,6 +65,8 @@ def _summary():
 
 
 def eq_4_24_to_4_44():
+    """(4.24)-(4.44): N_ij, [E_i K_i] Sigma = [L_i Abar, L_i D] and their solutions (the derivation step
+    ``ch4.eq_4_24_4_44``)."""
     o = Outcome()
     A, C, D, L1, L2 = (MatrixSymbol("A", n, n), MatrixSymbol("C", r, n), MatrixSymbol("D", n, q),
                        MatrixSymbol("L1", pt, n), MatrixSymbol("L2", p - pt, n))
@@ -103,6 +105,7 @@ def eq_4_24_to_4_44():
 
 
 def theorem2():
+    """Theorem 2, (4.45)-(4.47): (4.45) <=> (4.41) (the derivation step ``ch4.thm2``)."""
     o = Outcome()
     cex = None
     for F in instances():
@@ -137,6 +140,7 @@ def theorem2():
 
 
 def theorem3():
+    """Theorem 3, (4.48): (4.48) <=> (F22, G2) detectable (the derivation step ``ch4.thm3``)."""
     o = Outcome()
     o.zero(red.symbolic_Q_X_U(True), "Q X U with -Sigma+ Phi")
     Sig, Sigp, Phi = red.SYM["Sig"], red.SYM["Sigp"], red.SYM["Phi"]
@@ -180,6 +184,7 @@ def uio_instances():
 
 
 def reduction_4_51():
+    """(4.51): Theorem 2 with L = L2 = I_n: matching condition (the derivation step ``ch4.reduction_4_51``)."""
     o = Outcome()
     for F in uio_instances():
         D, C = F.data["D"], F.data["C"]
@@ -194,6 +199,7 @@ def reduction_4_51():
 
 
 def reduction_4_52():
+    """(4.52): Theorem 3 with L = L2 = I_n: UIO observability (the derivation step ``ch4.reduction_4_52``)."""
     o = Outcome()
     cex = None
     for F in uio_instances():

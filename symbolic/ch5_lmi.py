@@ -32,6 +32,7 @@ def lyapunov_bound():
 
 
 def lyapunov_step():
+    """(5.48)-(5.51): Vdot <= e1^T Theta e1 (the derivation step ``ch5.lyapunov``)."""
     o = Outcome()
     o.require(lyapunov_bound(), "e1^T Theta e1 - Vdot = sum of squares + Lipschitz slack")
     return make_step(
@@ -47,6 +48,8 @@ def lyapunov_step():
 
 
 def lmi_step():
+    """(5.20), (5.48)-(5.51): LMI (5.20) from Theta < 0 by the Schur complement (the derivation step
+    ``ch5.lmi_5_20``)."""
     o = Outcome()
     R, F22, T = MatrixSymbol("R", m, m), MatrixSymbol("F22", m, m), MatrixSymbol("T", m, k)
     G2, P1, P2, Z2 = MatrixSymbol("G2", k, m), MatrixSymbol("P1", m, n), MatrixSymbol("P2", k, n), MatrixSymbol("Z2", m, k)

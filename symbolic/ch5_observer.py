@@ -69,6 +69,7 @@ def instances():
 
 
 def eq_5_9_to_5_13():
+    """(5.9)-(5.17): error dynamics of the nonlinear observer (the derivation step ``ch5.error_dynamics``)."""
     o = Outcome()
     o.zero(se.unknown_input_e_dot(nonlinear=True), "(5.9)")
     N, P, A, J, C = se.N, se.P45, se.A45, se.J, se.C45
@@ -92,6 +93,8 @@ def eq_5_9_to_5_13():
 
 
 def eq_5_31_to_5_37():
+    """(5.31)-(5.37): N22 L2 = L2 A - [E2 K2][CA; C] and its post-multiplication (the derivation step
+    ``ch5.eq_5_31_5_37``)."""
     o = Outcome()
     A, C, L1, L2, G = (MatrixSymbol("A", n, n), MatrixSymbol("C", r, n), MatrixSymbol("L1", pt, n),
                        MatrixSymbol("L2", p - pt, n), MatrixSymbol("G", pt, r))
@@ -138,6 +141,7 @@ def eq_5_31_to_5_37():
 
 
 def eq_5_38_to_5_40():
+    """(5.18a), (5.38)-(5.40): solvability of [E2 K2] Sigma = Psi (the derivation step ``ch5.eq_5_38_5_40``)."""
     o = Outcome()
     for F in instances():
         o.require(F.check_cond1_accounting(), f"rank (5.18a) sides = (p - p~) + rank[Sigma; Psi] / Sigma [{F.name}]")
@@ -157,6 +161,7 @@ def eq_5_38_to_5_40():
 
 
 def eq_5_41_to_5_42():
+    """(5.24), (5.41)-(5.42): P_q = P1 - Z2 P2 (the derivation step ``ch5.eq_5_41_5_42``)."""
     o = Outcome()
     L2, C, Psi = MatrixSymbol("L2", p - pt, n), MatrixSymbol("C", r, n), MatrixSymbol("Psi", p - pt, n)
     Sig, Sigp, Z2 = MatrixSymbol("Sigma", 2 * r, n), MatrixSymbol("Sigma+", n, 2 * r), MatrixSymbol("Z2", p - pt, 2 * r)
@@ -173,6 +178,7 @@ def eq_5_41_to_5_42():
 
 
 def eq_5_43_to_5_47():
+    """(5.18b), (5.43)-(5.47): (5.18b) <=> (F22, G2) detectable (the derivation step ``ch5.eq_5_43_5_47``)."""
     o = Outcome()
     F22 = MatrixSymbol("F22", p - pt, p - pt)
     errs = shape_errors(s * Identity(r) - F22) + shape_errors(Identity(2 * p) - MatrixSymbol("Sigma", 2 * r, n)

@@ -110,6 +110,8 @@ def _corollary_checks(o: Outcome, fams, tag):
 
 
 def corollary_1():
+    """Special Case 1, Corollary 1, (6.58)-(6.64): L = I: Conditions 1-2 reduce to rank W = q and rank[sE - A; C] =
+    n + q (the derivation step ``ch6.cor1``)."""
     o = Outcome()
     rows = _corollary_checks(o, sc1(), "SC1")
     for F in (special_case_1_literal(0, 2, 1, 1), special_case_1_literal(1, 2, 2, 2)):
@@ -154,6 +156,7 @@ def _printed_59_fails(fams):
 
 
 def corollary_1_printed():
+    """(6.59), (6.63): printed Condition 2 of Corollary 1 is impossible (the derivation step ``ch6.cor1_printed``)."""
     o = _printed_59_fails(sc1())
     F = sc1()[0]
     Au, W = F.data["Au"], F.data["W"]
@@ -170,6 +173,8 @@ def corollary_1_printed():
 
 
 def corollary_2():
+    """Special Case 2, 'Corollary 1' (second), (6.65)-(6.69): rank[C; L] = n + q: Conditions reduce to rank W = q
+    and rank[sE - A; C] = n + q (the derivation step ``ch6.cor2``)."""
     o = Outcome()
     rows = _corollary_checks(o, sc2(), "SC2")
     for F in sc2():
@@ -228,6 +233,8 @@ def sc3():
 
 
 def corollary_3():
+    """Special Case 3, Corollary 3, (6.70)-(6.76): rank[E; C] = n + q: Conditions via Q_1, Q_2, Q_u1, Q_u2 (the
+    derivation step ``ch6.cor3``)."""
     o = Outcome()
     n, q, r, p, rt = sp.symbols("n q r p rt", positive=True, integer=True)
     Qu2, Q1, Qu1, Q2 = (MatrixSymbol("Q_u2", r - q, n + q), MatrixSymbol("Q_1", n + q, n + q),

@@ -14,6 +14,7 @@ CH = "ch6"
 
 
 def eq_6_6_to_6_8():
+    """(6.6)-(6.8): error dynamics eps_dot and e = eps + (PE + MC - L)x (the derivation step ``ch6.error_dynamics``)."""
     o = Outcome()
     o.zero(se.descriptor_eps_dot(delay=False), "(6.7)")
     o.zero(se.descriptor_e(), "(6.8)")
@@ -25,6 +26,7 @@ def eq_6_6_to_6_8():
 
 
 def eq_6_12():
+    """(6.5), (6.11)-(6.12): sliding surface K e = e_y (the derivation step ``ch6.sliding_surface``)."""
     o = Outcome()
     o.zero(se.sliding_surface(-1, e_is_zhat_minus_z=True), "K e = K zhat - G y")
     o.nonzero(se.sliding_surface(+1, e_is_zhat_minus_z=True), "K e = G y - K zhat")
@@ -46,6 +48,7 @@ def eq_6_12():
 
 
 def eq_6_14():
+    """(6.13), (6.14): partitioned error dynamics (the derivation step ``ch6.error_partition``)."""
     o = Outcome()
     o.nonzero(se.sign_typo_residual(), "(6.14) vs (6.7)")
     return make_step(
@@ -58,6 +61,7 @@ def eq_6_14():
 
 
 def eq_6_20():
+    """(6.15)-(6.22): error dynamics under (6.16)-(6.18) (the derivation step ``ch6.sliding_dynamics``)."""
     o = Outcome()
     first, second = se.sliding_partition(delay=False)
     o.zero(first, "eps_dot = N e + Gamma sgn")
@@ -71,6 +75,8 @@ def eq_6_20():
 
 
 def theorem1_bound():
+    """Theorem 1, (6.19): reaching-time bound t_s <= ||e_y(0)||/eta (the derivation step
+    ``ch6.thm1_reaching_bound``)."""
     o = Outcome()
     o.require(se.reaching_time_identity(), "d||e_y||/dt = e_y^T e_y'/||e_y||")
     printed, corrected = se.printed_bound_shape_errors()

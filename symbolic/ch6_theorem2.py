@@ -110,6 +110,7 @@ def _summary(fams):
 # steps
 # ----------------------------------------------------------------------------------------
 def eq_6_25():
+    """(6.25): A = E A_u exists (the derivation step ``ch6.Au``)."""
     o = Outcome()
     o.zero(zero_test(E * (Ep * A) - A, [Rule.of("E E+ = I (E full row rank)", E * Ep, Identity(n))]), "E (E+ A) = A")
     for F in instances()[:3]:
@@ -122,6 +123,8 @@ def eq_6_25():
 
 
 def eq_6_26_to_6_29():
+    """(6.26)-(6.29): N L = L A_u - [M T][C A_u; C] and its post-multiplication by S (the derivation step
+    ``ch6.eq_6_26_6_29``)."""
     o = Outcome()
     rules = [Rule.of("(6.18): P E = L - M C", P_ * E, L - M_ * C), Rule.of("(6.25): A = E Au", A, E * Au),
              Rule.of("T = J - N M", J_, T_ + N_ * M_)]
@@ -140,6 +143,8 @@ def eq_6_26_to_6_29():
 
 
 def eq_6_30_to_6_41():
+    """(6.30)-(6.41): augmented equations [M_i T_i P_i] Sigma = Psi_i and the blocks N_ij (the derivation step
+    ``ch6.eq_6_30_6_41``)."""
     o = Outcome()
     M1 = MatrixSymbol("M1", rt, r)
     T1, P1 = MatrixSymbol("T1", rt, r), MatrixSymbol("P1", rt, n)
@@ -178,6 +183,7 @@ def eq_6_30_to_6_41():
 
 
 def eq_6_42_to_6_47():
+    """(6.42)-(6.47): general solution of (6.34) and N11, N12 (the derivation step ``ch6.eq_6_42_6_47``)."""
     o = Outcome()
     Psi1 = MatrixSymbol("Psi1", rt, 2 * Nq)
     Z1 = MatrixSymbol("Z1", rt, n + 2 * r)
@@ -211,6 +217,8 @@ def eq_6_42_to_6_47():
 
 
 def equiv_6_23_6_48():
+    """(6.23), (6.35), (6.48), NOTE: Condition 1 <=> solvability of (6.35) (the derivation step
+    ``ch6.equiv_6_23_6_48``)."""
     o = Outcome()
     o.zero(red.symbolic_right_inverse(), "post-multiplier has full row rank")
     o.zero(red.symbolic_G_row(), "S11 columns eliminated by G (L1 = G C)")
@@ -243,6 +251,8 @@ def equiv_6_23_6_48():
 
 
 def eq_6_49_to_6_51():
+    """(6.49)-(6.51): general solution of (6.35) and N22 = N'22 - Z2 N''22 (the derivation step
+    ``ch6.eq_6_49_6_51``)."""
     o = Outcome()
     o.zero(red.symbolic_general_solution(True), "(6.49) solves (6.35) under Condition 1")
     o.nonzero(red.symbolic_general_solution(False), "(6.49) needs Condition 1")
@@ -263,6 +273,8 @@ def eq_6_49_to_6_51():
 
 
 def cond2_equiv():
+    """(6.24), (6.52)-(6.54): Condition 2 (corrected) <=> (N'22, N''22) detectable (the derivation step
+    ``ch6.cond2_equiv``)."""
     o = Outcome()
     o.zero(red.symbolic_srow_times_T(), "[sL2 - L2Au, -L2] T")
     o.zero(red.symbolic_G_row(), "S11 columns")
@@ -304,6 +316,8 @@ def cond2_equiv():
 
 
 def cond2_printed():
+    """(6.24) as printed: printed Condition 2 does not test detectability (the derivation step
+    ``ch6.cond2_printed``)."""
     o = Outcome()
     o.zero(zero_test((s * L2 - L2 * Au) - s * L2 + L2 * Au), "[sL2 - L2Au, -L2] - s[L2, 0] = -[L2Au, L2]")
     for F in instances():
@@ -331,6 +345,7 @@ def cond2_printed():
 
 
 def eq_6_55_to_6_57():
+    """(6.55)-(6.57): N21, N22 = F2j - Z2 Gj (the derivation step ``ch6.eq_6_55_6_57``)."""
     o = Outcome()
     errs = shape_errors(L2 * Au * S2 * Sigp * Phi) + shape_errors(L2 * Au * S2 * Sigp)
     o.require(errs, "printed L2 Au S2 Sigma+ non-conformable")
@@ -348,6 +363,8 @@ def eq_6_55_to_6_57():
 
 
 def thm2_iff():
+    """Theorem 2: (6.16)-(6.18) solvable with N22 Hurwitz iff (6.23) and corrected (6.24) (the derivation step
+    ``ch6.thm2_iff``)."""
     o = Outcome()
     rows = []
     for F in instances():

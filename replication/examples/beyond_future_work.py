@@ -74,7 +74,13 @@ ASSUMPTIONS = [
 
 # ------------------------------------------------------------------ discrete designs
 def sampled_descriptor() -> dict:
-    """§6.4's system sampled (ZOH) at DESCRIPTOR_H and designed in discrete time: h → outcome."""
+    """§6.4's system sampled (ZOH) at DESCRIPTOR_H and designed in discrete time: h → outcome.
+
+    Returns
+    -------
+    dict
+        Each sample time h -> the outcome of the discrete-time design.
+    """
     from ..domain import Domain, sample_system
     from ..observers import SPECS, discrete
     from .ch6_seventh_order import system

@@ -24,7 +24,7 @@ from ..simulate import pmsm
 from ..simulate.discrete_sliding import ReachingLaw, quasi_sliding_band, simulate_error, ultimate_bound
 from ..simulate.sampled_data import discrete_observer, euler_divergence_step, naive_euler, naive_hold, plant_samples
 from ..systems import UnknownInputSystem
-from ..tolerances import NEGLIGIBLE_FRACTION
+from ..tolerances import BISECT_REL, NEGLIGIBLE_FRACTION
 from .ch4_design import GAMMA1, POLE
 from .ch4_drive import EY0, E10, LOAD, STEP, drive_design, sampled_relay_sawtooth
 
@@ -45,12 +45,21 @@ H_LAW = 1.0
 LAWS = {"deadbeat": 0.0, "gao": 0.5}
 #: steps of the error-equation runs of the law study (e_1 decays as e^{−0.15 k h})
 LAW_STEPS = 200
-#: relative accuracy of the bisection for the step at which the naive speed error stops being negligible
-BISECT_REL = 1e-3
 
 
 def operating_point(p: pmsm.PMSMParams = pmsm.NOMINAL):
-    """(x0, u0): the steady state of (4.57a) at the speed reference STEP (1 pu), no load."""
+    """(x0, u0): the steady state of (4.57a) at the speed reference STEP (1 pu), no load.
+
+    Parameters
+    ----------
+    p : PMSMParams
+        The machine's parameters (default: ``pmsm.NOMINAL``).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        x0 and u0.
+    """
     iq = p.Bm * STEP / p.k_T
     return np.array([0.0, iq, STEP]), np.array([0.0, p.Rs * iq + p.psi_m * STEP])
 
@@ -226,7 +235,13 @@ def _e1_check(run, Nb, ub, decoupled: bool) -> bool:
 def sawtooth_band() -> dict:
     """Fig. 4.6's saw-tooth (Chapter 4's illustration: the error equation with the sign sampled
     every 100 µs, linear part exact) against the band theorem: there e_y[k+1] = a e_y − σ sgn e_y
-    + d with a, σ from the exact step (e^{N h}, Φ(h) Γ) and d = (e^{N h})_12 e_1."""
+    + d with a, σ from the exact step (e^{N h}, Φ(h) Γ) and d = (e^{N h})_12 e_1.
+
+    Returns
+    -------
+    dict
+        The measured band, the theorem's band and the quantities they are computed from.
+    """
     from scipy.signal import cont2discrete
 
     des = drive_design()

@@ -14,7 +14,7 @@ import numpy as np
 from ..claims import Recomputed
 from ..formatting import fmt_modes, fmt_num
 from ..observers import luenberger, utkin
-from ..tolerances import SLIDING_ZERO
+from ..tolerances import ENVELOPE_SLACK, MIN_ORDER, SLIDING_ZERO
 from ._common import Assumption, ChapterResult, FigureSpec
 
 __all__ = ["E0", "T_END", "luenberger_design", "winding", "winding_form", "spiral_stats", "observed_plant_check",
@@ -33,12 +33,8 @@ UTKIN_POLE, UTKIN_M = -OMEGA, 2.0  # eig(A11 + L1 A21) and the sliding gain of (
 E0 = np.array([1.0, 1.0])  # e(0) = x(0) − x̂(0)
 T_END, H = 10.0, 1e-3
 RING = 24  # initial errors on the unit circle for "starting at an arbitrary point"
-#: "the norm decays": ||e(t)|| <= κ(V) exp(α t) ||e(0)|| (α = max Re eig F, κ the condition
-#: number of F's eigenvector matrix) must hold at every sample up to this rounding slack
-ENVELOPE_SLACK = 1e-9
-#: the computed sliding motion converges to (2.74) at order ≥ MIN_ORDER in h (see
-#: ch2_baselines.MIN_ORDER for the reason)
-MIN_ORDER = 1.5
+# "the norm decays" up to ENVELOPE_SLACK; the sliding motion converges to (2.74) at order ≥ MIN_ORDER in h
+# (both in replication.tolerances, with their reasons)
 #: a component "oscillates" when it changes sign at least this often (a spiral or a
 #: ringing transient does; a monotone approach changes sign at most once)
 OSCILLATION_SIGN_CHANGES = 2
@@ -75,7 +71,20 @@ def luenberger_design():
 
 def winding(e, F) -> dict:
     """Winding of a planar error trajectory: the sign of e × e' (e' = F e) at every sample
-    and the total unwrapped angle."""
+    and the total unwrapped angle.
+
+    Parameters
+    ----------
+    e : ndarray of shape (k, 2)
+        The error at the samples.
+    F : ndarray of shape (2, 2)
+        The error matrix.
+
+    Returns
+    -------
+    dict
+        ``monotone`` (e × e' keeps one sign), ``sense`` (its sign) and ``angle`` (the total angle).
+    """
     live = np.linalg.norm(e, axis=1) > 1e-300
     ed = e @ F.T
     cross = e[:, 0] * ed[:, 1] - e[:, 1] * ed[:, 0]
@@ -90,14 +99,41 @@ def winding_form(F) -> tuple[bool, float]:
     Q definite means the angle of e' = F e turns in one sense at a rate of at least
     ω_min = min |eig Q| for every e ≠ 0, so the trajectory winds around the origin without
     end (a spiral) from every start; det Q > 0 is (F11 − F22)² + 4 F12 F21 < 0, i.e.
-    complex eigenvalues.  Returns (definite, ω_min)."""
+    complex eigenvalues.  Returns (definite, ω_min).
+
+    Parameters
+    ----------
+    F : ndarray of shape (2, 2)
+        The error matrix.
+
+    Returns
+    -------
+    (bool, float)
+        Whether Q is definite, and ω_min.
+    """
     Q = np.array([[F[1, 0], (F[1, 1] - F[0, 0]) / 2], [(F[1, 1] - F[0, 0]) / 2, -F[0, 1]]])
     w = np.linalg.eigvalsh(Q)
     return bool(w[0] * w[1] > 0), float(np.min(np.abs(w)))
 
 
 def spiral_stats(obs, e0, t) -> dict:
-    """Fig. 1.3's 'spiral trajectory before reaching the origin', measured."""
+    """Fig. 1.3's 'spiral trajectory before reaching the origin', measured.
+
+    Parameters
+    ----------
+    obs : LuenbergerObserver
+        The observer of Fig. 1.3.
+    e0 : ndarray of shape (2,)
+        The initial error.
+    t : ndarray
+        The sample times.
+
+    Returns
+    -------
+    dict
+        The error, its winding (:func:`winding`, :func:`winding_form`) and its envelope
+        κ(V) exp(α t) ‖e(0)‖.
+    """
     e = luenberger.error_trajectory(obs, e0, t)
     F = obs.F
     definite, omega_min = winding_form(F)
@@ -113,7 +149,20 @@ def spiral_stats(obs, e0, t) -> dict:
 
 def observed_plant_check(obs, t) -> float:
     """The observer on the plant (u = sin t, first-order hold) gives the same error as the
-    error equation: max |e_sim − e_exact|."""
+    error equation: max |e_sim − e_exact|.
+
+    Parameters
+    ----------
+    obs : LuenbergerObserver
+        The observer of Fig. 1.3.
+    t : ndarray
+        The sample times.
+
+    Returns
+    -------
+    float
+        max |e_sim − e_exact| over the samples.
+    """
     run = luenberger.simulate(obs, E0 + np.array([0.5, -0.25]), np.array([0.5, -0.25]), t, np.sin(t)[:, None])
     return float(np.max(np.abs(run.e - luenberger.error_trajectory(obs, run.e[0], t))))
 
@@ -166,7 +215,19 @@ def closed_form_reaching_time(obs, e0) -> float:
 
 def sign_changes(x, floor: float = SLIDING_ZERO) -> int:
     """How often a sampled signal changes sign; samples with |x| <= floor (rounding of an
-    exact zero, e.g. e1 on the sliding surface) are skipped."""
+    exact zero, e.g. e1 on the sliding surface) are skipped.
+
+    Parameters
+    ----------
+    x : ndarray
+        The samples.
+    floor : float
+        Magnitudes at most this count as zero (``tolerances.SLIDING_ZERO``).
+
+    Returns
+    -------
+    int
+    """
     s = np.sign(x[np.abs(x) > floor])
     return int(np.count_nonzero(s[1:] != s[:-1]))
 
@@ -197,7 +258,21 @@ def explicit_euler(obs, e0, h: float = H, t_end: float = T_END):
 
 
 def utkin_stats(obs, e0) -> dict:
-    """Fig. 1.4's statements, measured: reaching, e1 ≡ 0 after, e2 at the rate of (2.74)."""
+    """Fig. 1.4's statements, measured: reaching, e1 ≡ 0 after, e2 at the rate of (2.74).
+
+    Parameters
+    ----------
+    obs : UtkinObserver
+        The observer of Fig. 1.4.
+    e0 : ndarray of shape (2,)
+        The initial error.
+
+    Returns
+    -------
+    dict
+        The run, the reaching time (simulated and in closed form), the drift before it, the order of
+        convergence to (2.74) and the explicit-Euler comparison.
+    """
     sim, e = utkin_errors(obs, e0)
     ts = sim.reaching_times[0]
     after = sim.t > ts

@@ -19,7 +19,8 @@ from ..claims import Recomputed
 from ..errors import ObserverDoesNotExist
 from ..formatting import fmt_modes, fmt_num
 from ..observers import luenberger, reduced_order, utkin
-from ..tolerances import POLE_RTOL, SLIDING_ZERO
+from ..tolerances import (MIN_ORDER, ODE_RTOL, POLE_RTOL, REFERENCE_ATOL, ROUNDING_FLOOR, SAME_VALUE_TOL,
+                          SIM_AGREE, SLIDING_ZERO, VEQ_SLACK)
 from . import _baseline_derivations as der
 from ._common import Assumption, campaign_line
 
@@ -32,21 +33,9 @@ __all__ = ["MIN_ORDER", "ASSUMPTIONS", "random_plant", "random_poles", "exact_ob
 #: seed and sizes of the campaigns (deterministic report)
 CAMPAIGN_SEED = 2008
 LEMMA_COUNT, PLACEMENT_COUNT, INDEX_COUNT, UTKIN_COUNT = 300, 80, 200, 12
-#: A11 + L1 A21 and the independently designed reduced-order F agree to this (both come
-#: from the same placement, so only rounding separates them)
-SAME_MATRIX_TOL = 1e-9
-#: the implicit scheme holds σ constant over each step, so the computed sliding motion
-#: differs from (2.74) by O(h^p); halving h must shrink the deviation by 2^MIN_ORDER at least
-#: (a first-order scheme gives 2, second-order 4; 1.5 separates a convergent O(h^2) error
-#: from one that does not vanish), unless it is already at rounding level ROUNDING_FLOOR
-MIN_ORDER, ROUNDING_FLOOR = 1.5, 1e-12
-#: the discrete equivalent control M σ_k is the average of A21 x̄1 + A22 ȳ over the step, so it
-#: differs from the end value A21 x̄1(t_k) by at most (h/2) max|d/dt A21 x̄1| to first
-#: order; the check allows twice that (second-order terms and the first step after t_s)
-VEQ_SLACK = 2.0
-#: the explicit plant/observer run is compared with the error equation to this accuracy
-#: (dense output of solve_ivp at rtol 1e-12 is the limiting error)
-SIM_AGREE = 1e-7
+# A11 + L1 A21 and the independently designed reduced-order F agree to SAME_VALUE_TOL (both come from
+# the same placement, so only rounding separates them); MIN_ORDER, ROUNDING_FLOOR, VEQ_SLACK, SIM_AGREE:
+# replication.tolerances, with their reasons
 UTKIN_T_END, UTKIN_H = 5.0, 1e-3
 
 ASSUMPTIONS = [
@@ -200,6 +189,20 @@ def placement_campaign(rng, count: int, make_pair) -> dict:
 
     ``make_pair(rng)`` returns (design_fn(poles), A_pair, C_pair): the pair (C_pair, A_pair)
     whose output injection the design places.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The campaign's seeded generator.
+    count : int
+        Systems to draw.
+    make_pair : callable
+        As above.
+
+    Returns
+    -------
+    dict
+        ``tally`` (systems per outcome) and ``bad`` (the counterexamples).
     """
     tally = {"observable, placed": 0, "unobservable, modes fixed": 0}
     bad = []
@@ -238,7 +241,21 @@ def _reduced_pair(rng):
 
 def lemma_campaign(rng, count: int = LEMMA_COUNT) -> dict:
     """(C, A) observable ⇒ (A12, A22) observable for C = [I_m 0] (the lemma after (2.55)),
-    and the converse, decided exactly (integer data) and in floating point."""
+    and the converse, decided exactly (integer data) and in floating point.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The campaign's seeded generator.
+    count : int
+        Systems to draw.
+
+    Returns
+    -------
+    dict
+        ``tally``, the counterexamples to the lemma and to its converse, and how often the
+        floating-point decision disagreed with the exact one.
+    """
     tally = {"both observable": 0, "both unobservable": 0}
     lemma_bad, converse_bad, float_disagree = [], [], 0
     for _ in range(count):
@@ -260,7 +277,20 @@ def lemma_campaign(rng, count: int = LEMMA_COUNT) -> dict:
 
 
 def index_campaign(rng, count: int = INDEX_COUNT) -> dict:
-    """v − 1 ≤ n − p for every observable (C, A) with p = rank C outputs (§2.2.2)."""
+    """v − 1 ≤ n − p for every observable (C, A) with p = rank C outputs (§2.2.2).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The campaign's seeded generator.
+    count : int
+        Observable systems to check.
+
+    Returns
+    -------
+    dict
+        ``count``, the ``worst`` v − 1 − (n − p), how often it is ``equal`` to 0, and the ``bad`` systems.
+    """
     worst, equal, bad, seen = -np.inf, 0, [], 0
     while seen < count:
         n = int(rng.integers(2, 6))
@@ -280,7 +310,18 @@ def index_campaign(rng, count: int = INDEX_COUNT) -> dict:
 # ------------------------------------------------------------------ reduced-order simulation
 def reduced_order_run(rng) -> dict:
     """Plant + reduced-order observer (2.53) on a random observable plant (n = 4, m = 2):
-    e(t) against exp(F t) e(0) (2.55c)."""
+    e(t) against exp(F t) e(0) (2.55c).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The campaign's seeded generator.
+
+    Returns
+    -------
+    dict
+        ``dev`` (max |e(t) − exp(F t) e(0)|), ‖e(0)‖, ‖e(t_end)‖ and the achieved poles.
+    """
     while True:
         A, B, _ = random_plant(rng, 4, 2, zero_p=0.3)
         C = np.hstack([np.eye(2), np.zeros((2, 2))])
@@ -350,7 +391,25 @@ def utkin_check(obs: utkin.UtkinObserver, X0, t_end=UTKIN_T_END, h=UTKIN_H) -> d
     reaching condition, x̄1 against (2.74) and its convergence order in h (the implicit
     scheme holds σ constant over a step, so the sliding motion is exact only as h → 0),
     the discrete equivalent control against (2.73), and x̄1 against the reduced-order
-    observer of §2.2.5 designed independently for the same poles."""
+    observer of §2.2.5 designed independently for the same poles.
+
+    Parameters
+    ----------
+    obs : UtkinObserver
+        The observer.
+    X0 : array_like
+        The initial mismatch [x̄1; ȳ].
+    t_end : float
+        The horizon.
+    h : float
+        The step (the run is repeated at h/2).
+
+    Returns
+    -------
+    dict
+        The measurements at step h (``reached`` first; if it did not reach, nothing else is
+        measured), the deviation at h/2, the convergence ``order`` and whether it ``converges``.
+    """
     a = _sliding_run(obs, X0, t_end, h)
     if not a["reached"]:
         return a
@@ -362,7 +421,20 @@ def utkin_check(obs: utkin.UtkinObserver, X0, t_end=UTKIN_T_END, h=UTKIN_H) -> d
 
 
 def utkin_campaign(rng, count: int = UTKIN_COUNT) -> dict:
-    """:func:`utkin_check` on random systems (assumption ch2.utkin_gain)."""
+    """:func:`utkin_check` on random systems (assumption ch2.utkin_gain).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The campaign's seeded generator.
+    count : int
+        Systems to draw.
+
+    Returns
+    -------
+    dict
+        ``rows``: one :func:`utkin_check` result per system.
+    """
     rows = []
     for _ in range(count):
         obs, e0 = _utkin_random(rng)
@@ -374,7 +446,19 @@ def utkin_campaign(rng, count: int = UTKIN_COUNT) -> dict:
 
 def utkin_observer_vs_error(rng) -> dict:
     """The observer (2.67)–(2.69) driven by a simulated plant (u = sin t) against the
-    mismatch equations (2.70)–(2.72) from the same initial mismatch."""
+    mismatch equations (2.70)–(2.72) from the same initial mismatch.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The campaign's seeded generator.
+
+    Returns
+    -------
+    dict
+        ``dev`` (max deviation of the observer's mismatch from the mismatch equations, nan when
+        the two runs' time grids differ) and both runs' reaching times.
+    """
     while True:
         A, B, C = random_plant(rng, 3, 1, zero_p=0.3)
         if exact_observable(A, C)[0] == 3:
@@ -383,7 +467,7 @@ def utkin_observer_vs_error(rng) -> dict:
     obs = utkin.design(A, B, C, M=5.0 * (1 + np.linalg.norm(A, 2)) * (1 + np.linalg.norm(probe.L1, 2)), poles=[-1.0, -2.0])
     x0, t_end = np.array([1.0, -0.5, 0.25]), 3.0
     plant = scipy.integrate.solve_ivp(lambda t, x: A @ x + B[:, 0] * np.sin(t), (0, t_end), x0, method="DOP853",
-                                      rtol=1e-12, atol=1e-14, dense_output=True)
+                                      rtol=ODE_RTOL, atol=REFERENCE_ATOL, dense_output=True)
     xbar_plant = lambda ts: (obs.T @ plant.sol(ts)).T  # [x1; y] of the plant
     X0 = xbar_plant(np.array([0.0]))[0] + np.array([0.3, -0.2, 0.1])  # observer starts off by a fixed mismatch
     k = obs.A11.shape[0]
@@ -501,7 +585,7 @@ def _utkin_claims(rng) -> dict:
                 f"{len(ok_rows)} runs), and it shrinks with h at observed order {min(orders):.2f} to {max(orders):.2f} "
                 f"(h -> h/2): the discrete sliding motion converges to (2.74).", depends_on=("ch2.utkin_gain",))
     out["ch2.utkin_equiv_reduced"] = Recomputed(
-        bool(ok_rows) and worst("ro_F_dev") <= SAME_MATRIX_TOL and all(r["converges"] for r in ok_rows),
+        bool(ok_rows) and worst("ro_F_dev") <= SAME_VALUE_TOL and all(r["converges"] for r in ok_rows),
         display=f"A11 + L1 A21 equals F = A22 - L A12 of the reduced-order observer designed independently (from the "
                 f"original coordinates) for the same poles, to {worst('ro_F_dev'):.1e} relative; §2.2.5's blocks are the "
                 f"Utkin blocks renamed and L = -L1. In sliding, -xbar1(t) follows that observer's error from the same "

@@ -22,6 +22,7 @@ from ..claims import ChoiceCheck, Recomputed, load, parse_matrix, printed_matrix
 from ..formatting import fmt_matrix, fmt_num
 from ..observers import unknown_input
 from ..systems import UnknownInputSystem
+from ..tolerances import FIT_RANK_RTOL, FIT_STRUCTURAL
 from ._common import matrix_claim
 
 __all__ = ["printed", "half_units", "system", "design", "theorem1_system", "attainability_evidence", "consistency", "design_claims",
@@ -251,8 +252,6 @@ FIT_GROUPS = ("F22", "G2", "Z2", "N22", "F21", "G1", "N21", "N11", "N12", "E", "
 FIT_PARAMS = ("R_s", "L_d", "L_q", "psi_m", "J_m", "B_m", "d3")
 #: n_d = n_q as printed ("with n_d = n_q = 0.0001")
 FIT_ND = 1e-4
-#: the scale of an error in an entry printed as an exact integer (0, 1): the fit must hit it to rounding
-FIT_STRUCTURAL = 1e-6
 
 
 def fit_model(theta) -> dict:
@@ -343,5 +342,3 @@ def printed_model_fit() -> dict:
                 model=m, nfev=int(sol.nfev))
 
 
-#: singular values of the fit's Jacobian below this fraction of the largest count as a flat direction
-FIT_RANK_RTOL = 1e-8

@@ -31,7 +31,7 @@ from ..observers import unknown_input
 from ..simulate import pmsm
 from ..systems import UnknownInputSystem
 from ..tolerances import (APPROXIMATELY_RTOL, BOUND_SLACK, DECADE, NEGLIGIBLE_FRACTION, NEIGHBOURHOOD_FACTOR,
-                          SLIDING_ZERO, TIME_RTOL)
+                          SAWTOOTH_SCALING_RTOL, SLIDING_ZERO, TIME_RTOL)
 from .ch4_design import GAMMA1, POLE
 
 __all__ = ["drive_design", "drive_observer", "decoupling_instability", "sensorless_threshold", "viability_study",
@@ -70,9 +70,6 @@ WINDOW_S = 0.2
 #: sampling period of the sampled-relay illustration of Fig. 4.6's saw-tooth (an assumption:
 #: 10 kHz, a common current-loop rate of PMSM drives; the thesis' Simulink step is not given)
 SAMPLE_S = 1e-4
-#: the saw-tooth band of a sampled relay is proportional to the step: halving h halves it to
-#: within this fraction (it is one switching cycle of the discrete map, not an exact constant)
-SAWTOOTH_SCALING_RTOL = 0.05
 #: the viability study of the sensorless loop (viability_study): set speeds held from steady state
 #: (around ω* = 0.055 pu and the limit-cycle bound near 0.1 pu), the perturbation e_1(0) that starts
 #: the instability, and the horizon (the runs that leave diverge within 0.2 s)

@@ -52,13 +52,35 @@ def _interval(token: str, exact: bool):
 
 
 def printed_box(name: str) -> np.ndarray:
-    """``ch4.<name>`` as printed, as an object array of intervals (D's n_d, n_q exact)."""
+    """``ch4.<name>`` as printed, as an object array of intervals (D's n_d, n_q exact).
+
+    Parameters
+    ----------
+    name : str
+        The printed matrix (``A``, ``B``, ``D``, ``N``, …).
+
+    Returns
+    -------
+    ndarray
+        An object array of intervals: each printed entry ± half a unit of its last digit.
+    """
     rows = _tokens(f"{CH}.{name}")
     return np.array([[_interval(t, name == "D" and i < 2) for t in row] for i, row in enumerate(rows)], dtype=object)
 
 
 def excluding_zero(R) -> list[tuple[tuple[int, ...], float]]:
-    """Entries of an interval array whose interval excludes 0, with the distance of 0 from it."""
+    """Entries of an interval array whose interval excludes 0, with the distance of 0 from it.
+
+    Parameters
+    ----------
+    R : ndarray of intervals
+        An object array of intervals.
+
+    Returns
+    -------
+    list of (index, float)
+        Each such entry's index and the distance of 0 from its interval.
+    """
     out = []
     for idx in np.ndindex(R.shape):
         lo, hi = float(R[idx].a), float(R[idx].b)
@@ -69,6 +91,13 @@ def excluding_zero(R) -> list[tuple[tuple[int, ...], float]]:
 
 def relation_excludes_zero(relation, names: tuple[str, ...]) -> dict:
     """Evaluate ``relation`` (numpy code on matrices) on the printed boxes of ``names``.
+
+    Parameters
+    ----------
+    relation : callable
+        A function of the matrices (as interval arrays) returning the residual of a relation.
+    names : tuple of str
+        The printed matrices it is evaluated on, passed to it by name.
 
     Returns
     -------

@@ -69,7 +69,12 @@ ASSUMPTIONS = [
 
 
 def run() -> ChapterResult:
-    """Every claim of Chapter 4 (the drive's under each reading), assumptions, figures and findings."""
+    """Every claim of Chapter 4 (the drive's under each reading), assumptions, figures and findings.
+
+    Returns
+    -------
+    ChapterResult
+    """
     sys_ = ch4_design.system()
     des = ch4_design.design(sys_)
     rc: dict[str, Recomputed] = {}

@@ -17,7 +17,13 @@ __all__ = ["table_claims", "matrix_claims", "implied_inductances"]
 
 
 def table_claims() -> dict[str, Recomputed]:
-    """Table 4.2 from Table 4.1; Table 4.3 from Tables 4.1 and 4.2."""
+    """Table 4.2 from Table 4.1; Table 4.3 from Tables 4.1 and 4.2.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     machine = pm.machine_from_table_4_1()
     derived = pm.bases_from_table_4_1(machine)
     rc = {"ch4.table42_Ubase": Recomputed(derived.U, depends_on=("ch4.per_unit",)),
@@ -45,7 +51,13 @@ def table_claims() -> dict[str, Recomputed]:
 
 
 def implied_inductances() -> tuple[float, float]:
-    """L_d, L_q implied by the printed A and B of §4.4.4 (means of the entries that contain them)."""
+    """L_d, L_q implied by the printed A and B of §4.4.4 (means of the entries that contain them).
+
+    Returns
+    -------
+    (float, float)
+        L_d and L_q.
+    """
     A, B = printed("A"), printed("B")
     Rs = 0.037
     Ld = np.mean([Rs / -A[0, 0], 1 / B[0, 0]])
@@ -64,7 +76,13 @@ def _excess(M: np.ndarray, name: str) -> float:
 
 
 def matrix_claims() -> dict[str, Recomputed]:
-    """A, B, D of (4.57a) from Table 4.3 as printed, and whether Table 4.3 is what §4.4.4 used."""
+    """A, B, D of (4.57a) from Table 4.3 as printed, and whether Table 4.3 is what §4.4.4 used.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     t43 = pm.printed_table("4.3")
     A, B, D = _abd(t43["Ld"], t43["Lq"])
     Ld_A, Lq_A = implied_inductances()

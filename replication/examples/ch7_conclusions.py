@@ -23,7 +23,13 @@ _DERIVATIVE_CHANNELS = ("ydot", "dy", "y_dot")
 
 
 def structure_claims() -> dict[str, Recomputed]:
-    """Order and inputs of the §3.4 and §6.4 observers, read off the designs."""
+    """Order and inputs of the §3.4 and §6.4 observers, read off the designs.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     designs = {"§3.4": (ch3_neutral.system(), ch3_neutral.thesis_design()),
                "§6.4": (ch6_seventh_order.system(), ch6_seventh_order.thesis_design())}
     orders = {k: (d.N.shape, s.p, s.n) for k, (s, d) in designs.items()}

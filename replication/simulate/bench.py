@@ -32,6 +32,20 @@ class _OutOfTime(Exception):
 
 
 def bench_ours(h: float) -> dict:
+    """One timed run of the sliding integrator (:func:`~replication.simulate.sliding.simulate_sliding`)
+    on the §3.4 error system.
+
+    Parameters
+    ----------
+    h : float
+        The step.
+
+    Returns
+    -------
+    dict
+        A row of the benchmark table (method, steps, matrix exponentials, wall time, reaching time,
+        max |e_y| after reaching, status).
+    """
     t0 = time.perf_counter()
     r = simulate_sliding(N, GAM, K, E0, T_END, h)
     dt = time.perf_counter() - t0
@@ -41,6 +55,19 @@ def bench_ours(h: float) -> dict:
 
 
 def bench_solve_ivp(rtol: float) -> dict:
+    """One timed run of ``solve_ivp`` (RK45, np.sign in the right-hand side) on the §3.4 error system,
+    stopped after BUDGET_S seconds of wall time.
+
+    Parameters
+    ----------
+    rtol : float
+        solve_ivp's relative tolerance (atol = rtol·1e-3).
+
+    Returns
+    -------
+    dict
+        A row of the benchmark table, as for :func:`bench_ours`.
+    """
     calls = {"n": 0, "t": 0.0}
     start = time.perf_counter()
 
@@ -72,7 +99,12 @@ def bench_solve_ivp(rtol: float) -> dict:
 
 
 def markdown() -> str:
-    """The integrator benchmark as a markdown section (for BENCH.md)."""
+    """The integrator benchmark as a markdown section (for BENCH.md).
+
+    Returns
+    -------
+    str
+    """
     rows = [bench_ours(1e-3), bench_ours(1e-2)] + [bench_solve_ivp(r) for r in (1e-3, 1e-6, 1e-9)]
     lines = ["## Sliding-mode integrator vs solve_ivp (linear error equation of §3.4)", "",
              "Problem: the §3.4 error system e' = [0 0; 4.5 -4] e + [-0.3; 0] sgn(e_y), e(0) = (1, 1), over 10 s. "

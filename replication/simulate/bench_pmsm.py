@@ -20,6 +20,7 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..tolerances import ODE_RTOL, REFERENCE_ATOL
 from .pmsm import (DIVERGENCE_BOUND, PRINTED_OBSERVER, T_BASE_S, DriveModel, DriveSetup, output_times,
                    simulate_drive, sustained_sliding_from)
 
@@ -131,8 +132,8 @@ def _compare(r, ref, t_slide):
 
 
 # ------------------------------------------------- the integrator at its own steps (issue 18 item 6)
-#: The tight reference of the non-sliding run: Radau with tolerances far below those compared.
-TIGHT_RTOL, TIGHT_ATOL = 1e-12, 1e-14
+# The tight reference of the non-sliding run: Radau at ODE_RTOL, REFERENCE_ATOL (replication.tolerances),
+# far below the tolerances compared.
 #: Tolerances tried for RK45 with np.sign on the sliding run, loosest first; the first that holds
 #: |e_y| <= EY_TARGET after the sliding onset is the one compared.
 RK45_SLIDING_TOLS = ((1e-6, 1e-8), (1e-8, 1e-10), (1e-10, 1e-12))
@@ -167,6 +168,15 @@ def own_steps_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.005
     """The non-sliding run (printed observer, true-speed decoupling): every method at its own steps
     (no output grid), its error at its own output points against one tight Radau reference.
 
+    Parameters
+    ----------
+    observer : mapping, optional
+        The drive's observer matrices (default: PRINTED_OBSERVER, the observer as printed).
+    initial_errors : (float, float)
+        e_y(0) and e_1(0), as in Fig. 4.2.
+    rtol, atol : float
+        The tolerances every method is run at.
+
     Returns
     -------
     dict with ``rows`` and the reference's cost
@@ -178,7 +188,7 @@ def own_steps_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.005
     def rhs(t, x):
         return model.rhs(t, x) + G * np.sign(K @ x)
 
-    ref = solve_ivp(rhs, (0.0, t_end), x0, method="Radau", rtol=TIGHT_RTOL, atol=TIGHT_ATOL, jac=model.jac,
+    ref = solve_ivp(rhs, (0.0, t_end), x0, method="Radau", rtol=ODE_RTOL, atol=REFERENCE_ATOL, jac=model.jac,
                     dense_output=True)
     rows = []
     res, wall = _median_wall(lambda: _ours_own_steps(model, x0, t_end, rtol, atol))
@@ -201,6 +211,13 @@ def _max_error(t, y, ref) -> float:
 def sliding_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.0055)) -> dict:
     """A run that slides (the Chapter 4 design's observer, true-speed decoupling): ours against
     RK45 with np.sign at tolerances tightened until |e_y| <= EY_TARGET after the sliding onset.
+
+    Parameters
+    ----------
+    observer : mapping, optional
+        The drive's observer matrices (default: the Chapter 4 design's, from ``examples.ch4_drive``).
+    initial_errors : (float, float)
+        e_y(0) and e_1(0), as in Fig. 4.2.
 
     Returns
     -------
@@ -245,12 +262,18 @@ def sliding_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.0055)
 
 
 def integrator_markdown() -> str:
-    """The two runs of issue 18 item 6: the non-sliding one at every method's own steps, and one that slides."""
+    """The two runs of issue 18 item 6: the non-sliding one at every method's own steps, and one that slides.
+
+    Returns
+    -------
+    str
+        The markdown section for BENCH.md.
+    """
     a = own_steps_rows()
     lines = ["### The integrator at its own steps: the non-sliding run", "",
              "Printed observer, true-speed decoupling, e_y(0) = 0.005, e_1(0) = 0.0055, 3 s. No output grid: every "
              "method at the steps it chooses; its error is the largest |x − x_ref| over the states at its own output "
-             f"times, against one tight reference (solve_ivp Radau, rtol = {TIGHT_RTOL:g}, atol = {TIGHT_ATOL:g}: "
+             f"times, against one tight reference (solve_ivp Radau, rtol = {ODE_RTOL:g}, atol = {REFERENCE_ATOL:g}: "
              f"{a['ref_rhs']} RHS evaluations). Wall time: median of {REPEAT} runs. With true-speed decoupling the "
              "loop is linear between the sign's switchings, which the exponential integrator propagates exactly, so its "
              "steps grow by the controller's largest factor.", "",

@@ -64,12 +64,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..tolerances import ELL1_TAIL_FACTOR
+
 __all__ = ["ReachingLaw", "quasi_sliding_band", "reaching_steps", "ell1_gain", "UltimateBound", "ultimate_bound",
            "error_injection", "DiscreteSlidingRun", "simulate_error"]
 
-#: ell1_gain sums ‖N22^j N21‖ until ‖N22^J‖∞ ≤ this, then bounds the tail geometrically
-#: (Σ_{j ≥ J} ≤ S_J ‖N22^J‖ / (1 − ‖N22^J‖)): a factor 2 of slack at most, J stays small
-_TAIL_FACTOR = 0.5
 #: at most this many powers are summed (a Schur matrix with spectral radius 1 − 1e-4 needs
 #: ~1e5; beyond that the gain is reported as infinite, i.e. no bound is claimed)
 _MAX_POWERS = 200_000
@@ -218,7 +217,7 @@ def ell1_gain(A, B) -> float:
         S += inf_norm(P @ B)
         P = P @ A
         r = inf_norm(P)
-        if r <= _TAIL_FACTOR:
+        if r <= ELL1_TAIL_FACTOR:
             return S + S * r / (1.0 - r)
     return float("inf")
 

@@ -86,7 +86,39 @@ class NeutralSolution:
 
 def simulate_neutral(E, A, Ad, F, B, u, phi, dphi, tau: float, t_end: float, *, pieces: int = 8,
                      degree: int = 24, rtol: float = DDE_RTOL, atol: float = DDE_ATOL) -> NeutralSolution:
-    """Solve (3.1a) on [0, t_end] by the method of steps (module docstring)."""
+    """Solve (3.1a) on [0, t_end] by the method of steps (module docstring).
+
+    Parameters
+    ----------
+    E, A, Ad, F, B : array_like
+        Ẽ, Ã, Ã_d, F̃, B of (3.1a); Ẽ must be invertible.
+    u : callable
+        The input u(t).
+    phi, dphi : callable
+        The initial function φ on [−τ, 0] and its derivative.
+    tau : float
+        The delay τ > 0.
+    t_end : float
+        The horizon.
+    pieces : int
+        Sub-intervals per delay interval, each stored as one Chebyshev interpolant.
+    degree : int
+        Degree of the interpolants.
+    rtol, atol : float
+        Tolerances of the DOP853 steps (``tolerances.DDE_RTOL``, ``DDE_ATOL``).
+
+    Returns
+    -------
+    NeutralSolution
+        x(t) and x'(t) on [−τ, t_end] (φ before 0).
+
+    Raises
+    ------
+    InvalidSystem
+        τ not a positive finite number, or Ẽ singular.
+    RuntimeError
+        solve_ivp failed on a sub-interval.
+    """
     E, A, Ad, F, B = (np.asarray(M, dtype=float) for M in (E, A, Ad, F, B))
     n = A.shape[0]
     if not (np.isfinite(tau) and tau > 0):
@@ -132,5 +164,16 @@ def simulate_neutral(E, A, Ad, F, B, u, phi, dphi, tau: float, t_end: float, *, 
 def difference_operator_radius(E, F) -> float:
     """Spectral radius of Ẽ⁻¹F̃.  The difference operator x(t) − Ẽ⁻¹F̃ x(t − τ) is stable
     iff this is < 1, which is necessary for any neutral system (3.1) to be stable: for
-    ρ > 1 the characteristic roots form chains with Re s → ln(ρ)/τ > 0."""
+    ρ > 1 the characteristic roots form chains with Re s → ln(ρ)/τ > 0.
+
+    Parameters
+    ----------
+    E, F : array_like
+        Ẽ (invertible) and F̃ of (3.1a).
+
+    Returns
+    -------
+    float
+        ρ(Ẽ⁻¹F̃).
+    """
     return float(max(abs(np.linalg.eigvals(np.linalg.solve(np.asarray(E, float), np.asarray(F, float))))))
