@@ -38,7 +38,7 @@ from .tolerances import (CONJ_RTOL, EIG_RTOL, EPS, FIXED_MODE_RTOL, NEAR_AXIS_RT
 
 sp = lazy_import("sympy")
 _scipy_linalg = lazy_import("scipy.linalg")  # pencil eigenvalues only
-_scipy_signal = lazy_import("scipy.signal")  # place_poles only
+_scipy_signal = lazy_import("scipy.signal", via="_ltisys")  # place_poles only (without scipy.signal's __init__)
 
 __all__ = ["RankDecision", "SVDFactor", "spectrum_errors", "rank_decision", "svd_factor", "exact_matrix", "exact_rank", "pinv",
            "as_float_matrix", "GeneralSolution", "general_solution", "closed_rhp", "near_axis",
