@@ -103,37 +103,52 @@ def _cli_planted(kind: str, n: int, p: int):
     return getattr(planted, kind.replace("-", "_"))(rng, n, r, p, rt)
 
 
-#: CLI runs a row (the best is shown; the start-up is the best of twice as many): CPU time too
-#: varies by tenths of a second between runs when other processes share the machine
-CLI_REPEAT = 3
+#: CLI runs of a row, each paired with a run of the kind's n = 8 start-up right before it (the
+#: pairs' median difference is the row's cost beyond start-up: drift of the machine's load
+#: between the pairs cancels, within a pair mostly too); ``design --help`` is run as often
+CLI_REPEAT = 5
 #: a CLI run of the table is stopped after this long (a refusal to wait is a row of the table:
 #: the Lipschitz LMI with p = n/4 is a semidefinite program with a cone of order 3(p - r~))
 CLI_TIMEOUT = 120.0
 
 
-def _cli_run(args: list, repeat: int = 1, out=None) -> tuple[float, float, object]:
-    """Best wall time and best CPU time (user + sys of the child process) of
+def _cli_once(args: list, out=None) -> tuple[float, float, object]:
+    """Wall time and CPU time (user + sys of the child process) of one run of
     ``python -m replication ARGS`` (stdout to the file ``out``, else discarded), and its exit
-    status ("timeout" when stopped after CLI_TIMEOUT). CPU time is what a loaded machine does
-    not inflate."""
+    status ("timeout" when stopped after CLI_TIMEOUT). CPU time is what a loaded machine
+    inflates least."""
     import os
     import resource
     import subprocess
 
-    wall, cpu, rc = float("inf"), float("inf"), None
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    try:
+        with open(out or os.devnull, "w") as sink:
+            rc = subprocess.run([sys.executable, "-m", "replication", *args], stdout=sink, stderr=subprocess.DEVNULL,
+                                timeout=CLI_TIMEOUT).returncode
+    except subprocess.TimeoutExpired:
+        return float("inf"), float("inf"), "timeout"
+    wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), rc
+
+
+def _cli_paired(args: list, small: list, repeat: int, out=None) -> dict:
+    """``repeat`` runs of ARGS, each right after a run of SMALL (the start-up): the medians of
+    both (wall, CPU) and the median of the paired CPU differences; stops at a timeout."""
+    big, base, diff, rc = [], [], [], None
     for _ in range(repeat):
-        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.perf_counter()
-        try:
-            with open(out or os.devnull, "w") as sink:
-                rc = subprocess.run([sys.executable, "-m", "replication", *args], stdout=sink,
-                                    stderr=subprocess.DEVNULL, timeout=CLI_TIMEOUT).returncode
-        except subprocess.TimeoutExpired:
-            return float("inf"), float("inf"), "timeout"
-        wall = min(wall, time.perf_counter() - t0)
-        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu = min(cpu, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
-    return wall, cpu, rc
+        b = _cli_once(small)
+        w, c, rc = _cli_once(args, out)
+        if rc == "timeout":
+            return {"rc": rc}
+        big.append((w, c))
+        base.append(b[:2])
+        diff.append(c - b[1])
+    med = lambda xs: float(np.median(xs))  # noqa: E731
+    return {"rc": rc, "wall": med([w for w, _ in big]), "cpu": med([c for _, c in big]),
+            "start_cpu": med([c for _, c in base]), "beyond": med(diff)}
 
 
 def _svd_seconds(S, repeat: int) -> tuple[float, float]:
@@ -160,26 +175,40 @@ def _write_system(pl, path: str) -> str:
     return path
 
 
-def _cli_row(kind: str, spec, n: int, p: int, tmp: str, startup: tuple) -> str:
+def _in_process(kind: str, path: str) -> tuple[float, float, float]:
+    """CPU seconds, in this process, of the CLI's three steps on the system file: reading and
+    checking it (``design_cli.load_system``), the design (``design_outcome``: conditions,
+    design, verification, reaching region) and writing the answer (``render``); best of 2."""
+    from .design_cli import design_outcome, load_system, render
+
+    best = [float("inf")] * 3
+    for _ in range(2):
+        c0 = time.process_time()
+        spec, system, opts = load_system(kind, path)
+        c1 = time.process_time()
+        out = design_outcome(kind, spec, system, opts)
+        c2 = time.process_time()
+        render(out)
+        c3 = time.process_time()
+        best = [min(b, t) for b, t in zip(best, (c1 - c0, c2 - c1, c3 - c2))]
+    return tuple(best)
+
+
+def _cli_row(kind: str, spec, n: int, p: int, tmp: str, small: list) -> str:
     """One row of the CLI table: the design of a planted (kind, n, p) through the CLI."""
     import os
-
-    from .design_cli import load_system
 
     pl = _cli_planted(kind, n, p)
     path, answer = _write_system(pl, f"{tmp}/{kind}-{n}-{p}.json"), f"{tmp}/answer.json"
     S = np.asarray(spec.skeleton(pl.system, pl.system.L, FloatOps()).Sigma)
     svd_wall, svd_cpu = _svd_seconds(S, 2)
-    c0 = time.process_time()
-    load_system(kind, path)
-    read = time.process_time() - c0
-    wall, cpu, rc = _cli_run(["design", kind, "--system", path], repeat=CLI_REPEAT, out=answer)
-    head = (f"| {kind} | {n} | {p} | {S.shape[0]}×{S.shape[1]} | {os.path.getsize(path) / 1e6:.1f} | "
-            f"{os.path.getsize(answer) / 1e6:.1f} | {read:.2f} |")
-    if rc == "timeout":
-        return head + f" > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {(CLI_TIMEOUT - startup[0]) / svd_wall:.0f} (wall) | timeout |"
-    beyond = cpu - startup[1]
-    return (head + f" {wall:.2f} | {cpu:.2f} | {beyond:.2f} | {svd_cpu:.2f} | {beyond / svd_cpu:.2f} | {rc} |")
+    r = _cli_paired(["design", kind, "--system", path], small, CLI_REPEAT, out=answer)
+    head = f"| {kind} | {n} | {p} | {S.shape[0]}×{S.shape[1]} | {os.path.getsize(path) / 1e6:.1f} |"
+    if r["rc"] == "timeout":
+        return head + f" — | — | — | — | > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {CLI_TIMEOUT / svd_wall:.0f} (wall) | timeout |"
+    read, design, write = _in_process(kind, path)
+    return (head + f" {os.path.getsize(answer) / 1e6:.1f} | {read:.2f} | {design:.2f} | {write:.2f} | {r['wall']:.2f} | "
+            f"{r['cpu']:.2f} | {r['beyond']:.2f} | {svd_cpu:.2f} | {r['beyond'] / svd_cpu:.2f} | {r['rc']} |")
 
 
 def cli_design_scaling(kinds=None) -> str:
@@ -193,44 +222,50 @@ def cli_design_scaling(kinds=None) -> str:
     lines = ["## The design through the command line", "",
              "`python -m replication design KIND --system FILE.json` as a user runs it (a fresh process, the system "
              "file written as JSON by the benchmark, the answer's JSON written to a file), on planted systems "
-             "(r = n/2, r~ = 1, 0 for darouach; lipschitz with gamma = 1e-3). Times are CPU seconds (user + sys of the "
-             "process), which other load on the machine does not inflate; wall time is shown beside. *Start-up* is "
-             "the CPU time of the same command on a planted system of the same kind with n = 8, p = 3 "
-             f"(best of {2 * CLI_REPEAT}: "
-             "interpreter, imports of the kind's path, a design that costs milliseconds); *beyond start-up* is the "
-             "row's CPU time minus that. Reference: three `numpy.linalg.svd(Sigma, full_matrices=False)` of the same "
-             "Σ in this process (best of 2, CPU); *ratio* = CPU beyond start-up / that. Each row's CLI time is the "
-             f"best of {CLI_REPEAT} runs; "
-             "single-threaded BLAS. *read* is the CPU time of reading and checking the system file alone "
-             "(`design_cli.load_system` in this process): with the answer's JSON, a floor of the CLI path that "
-             "grows with the data (n² numbers) while the SVDs of an n × n Σ cost little more.", "",
-             "| kind | n | p | Σ | file [MB] | answer [MB] | read [s] | wall [s] | CPU [s] | CPU beyond start-up [s] "
-             "| 3 SVDs of Σ, CPU [s] | ratio | exit |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "(r = n/2, r~ = 1, 0 for darouach; lipschitz with gamma = 1e-3); single-threaded BLAS. Times are CPU "
+             "seconds (user + sys of the process), which other load on the machine inflates less than the wall time "
+             f"(shown beside). Each row is {CLI_REPEAT} runs, each right after a run of the same command on a planted "
+             "system of the same kind with n = 8, p = 3 (*start-up*: interpreter, the imports of the kind's path, a "
+             "design that costs milliseconds); *beyond start-up* is the median of the pairs' CPU differences, *CPU* "
+             "the median of the row's runs. Reference: three `numpy.linalg.svd(Sigma, full_matrices=False)` of the "
+             "same Σ in this process (best of 2, CPU); *ratio* = beyond start-up / that. *read*, *design* and "
+             "*write* are the CLI's three steps timed in this process (CPU, best of 2): `design_cli.load_system` "
+             "(parse and check the file), `design_outcome` (deciding conditions, design, self-verification, reaching "
+             "region) and `render` (the answer's JSON). Reading and writing grow with the data and the answer "
+             "(n² and p·n numbers: parsing and printing a double costs about 0.4 µs each), the SVDs of Σ as n³: "
+             "at n = 256 with p = n/4 they alone are several times three SVDs of an n × n Σ.", "",
+             "| kind | n | p | Σ | file [MB] | answer [MB] | read [s] | design [s] | write [s] | wall [s] | CPU [s] "
+             "| CPU beyond start-up [s] | 3 SVDs of Σ, CPU [s] | ratio | exit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     startup, load0 = {}, os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
-        bare = _cli_run(["design", "--help"], repeat=2 * CLI_REPEAT)
+        bare = [_cli_once(["design", "--help"]) for _ in range(CLI_REPEAT)]
         for kind in kinds:
             spec = SPECS[kind]
-            small = _write_system(_cli_planted(kind, 8, 3), f"{tmp}/{kind}-small.json")
-            startup[kind] = _cli_run(["design", kind, "--system", small], repeat=2 * CLI_REPEAT)
+            small = ["design", kind, "--system", _write_system(_cli_planted(kind, 8, 3), f"{tmp}/{kind}-small.json")]
+            runs = [_cli_once(small) for _ in range(CLI_REPEAT)]
+            startup[kind] = (float(np.median([w for w, _, _ in runs])), float(np.median([c for _, c, _ in runs])))
             rows = [(n, p) for n in CLI_SIZES for p in (3, n // 4)] + [(n, p) for k, n, p in CLI_EXTRA if k == kind]
             for n, p in rows:
-                lines.append(_cli_row(kind, spec, n, p, tmp, startup[kind]))
-    lines += ["", f"Start-up, CPU (wall) [s]: `design --help` {bare[1]:.2f} ({bare[0]:.2f}); the n = 8 design: " +
+                lines.append(_cli_row(kind, spec, n, p, tmp, small))
+    help_wall, help_cpu = (float(np.median([r[i] for r in bare])) for i in (0, 1))
+    lines += ["", f"Start-up, CPU (wall) [s], median of {CLI_REPEAT} runs: `design --help` {help_cpu:.2f} "
+              f"({help_wall:.2f}); the n = 8 design: " +
               ", ".join(f"{k} {v[1]:.2f} ({v[0]:.2f})" for k, v in startup.items()) + ". Target (issue 18, items 3 "
-              "and 4): beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s (sympy, cvxpy, scipy.signal "
-              "are imported only when used: cvxpy for lipschitz, scipy.signal when poles are placed; importing "
-              "scipy.signal for `place_poles` alone costs about 1 s of CPU here, which is most of the start-up of the "
-              "kinds that place poles at n = 8).", "",
+              "and 4): beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s. sympy, cvxpy, matplotlib "
+              "and scipy.signal are imported only when used (tests/test_cli_startup.py): `scipy.signal.place_poles` "
+              "is imported from its submodule without the rest of scipy.signal (`lazy.import_deferring_package`: "
+              "scipy.stats and the windows alone cost about 0.4 s of CPU), and cvxpy (about 1 s with the scipy.stats "
+              "it imports) only by the Lipschitz LMI, which the lipschitz start-up includes.", "",
               f"A row that exceeds {CLI_TIMEOUT:g} s is stopped. Lipschitz with p = n/4 is the Condition C LMI, "
               "already in its smallest equivalent form (`lipschitz.reduced_blocks`): a semidefinite program in R "
               "((p - r~) × (p - r~)), T (p - r~ columns by rank [G2 P2]) and β1, β2, whose matrix has order "
               "2(p - r~) + rank [G2 P2], solved twice (the maximum margin, then the least-norm certificate); its "
               "interior-point steps, not the CLI path, are the cost there.", "",
-              f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} on {os.cpu_count()} cores; 1-minute load "
-              f"average {load0[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end (other sessions share the "
-              "machine: the wall times are inflated by it, the CPU times much less).", ""]
+              f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} on {os.cpu_count()} cores, in one run "
+              f"of `python -m replication.bench --only cli`; 1-minute load average {load0[0]:.1f} at the start, "
+              f"{os.getloadavg()[0]:.1f} at the end (other sessions share the machine: the wall times are inflated "
+              "by it, the CPU times less).", ""]
     return "\n".join(lines)
 
 

@@ -34,16 +34,16 @@ class LazyModule:
     name : str
         The dotted module name, e.g. ``"scipy.signal"``.
     via : str, optional
-        A submodule that defines every attribute used through this stand-in: while ``name``
-        is not imported yet, the attributes are read from ``name.via``, imported by
-        :func:`import_deferring_package`.
+        A submodule that defines every attribute used through this stand-in: the attributes
+        are read from ``name.via``, imported by :func:`import_deferring_package` (so that the
+        package's ``__init__`` runs only if something else uses the package).
     """
 
     def __init__(self, name: str, via: str | None = None):
         self._name, self._via = name, via
 
     def __getattr__(self, attr):
-        if self._via is not None and self._name not in sys.modules:
+        if self._via is not None:  # (a lookup in sys.modules once the submodule is imported)
             return getattr(import_deferring_package(f"{self._name}.{self._via}"), attr)
         return getattr(importlib.import_module(self._name), attr)
 
