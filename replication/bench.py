@@ -253,7 +253,7 @@ def cli_design_scaling(kinds=None) -> str:
               f"({help_wall:.2f}); the n = 8 design: " +
               ", ".join(f"{k} {v[1]:.2f} ({v[0]:.2f})" for k, v in startup.items()) + ". Target (issue 18, items 3 "
               "and 4): beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s. sympy, cvxpy, matplotlib "
-              "and scipy.signal are imported only when used (tests/test_cli_startup.py): `scipy.signal.place_poles` "
+              "and scipy.signal are imported only when used (tests/test_cli_speed.py): `scipy.signal.place_poles` "
               "is imported from its submodule without the rest of scipy.signal (`lazy.import_deferring_package`: "
               "scipy.stats and the windows alone cost about 0.4 s of CPU), and cvxpy (about 1 s with the scipy.stats "
               "it imports) only by the Lipschitz LMI, which the lipschitz start-up includes.", "",
