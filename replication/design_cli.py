@@ -554,19 +554,13 @@ def to_plain(x):
         if a.ndim == 0:
             return to_json(float(a))
         if np.all(np.isfinite(a)):
-            return _Rows(a.tolist()) if a.ndim == 2 else a.tolist()
+            return a.tolist()
         return to_json(a)
     if isinstance(x, dict):
         return {str(k): to_plain(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
         return [to_plain(v) for v in x]
     return to_json(x)
-
-
-class _Rows(list):
-    """The rows of a matrix of finite doubles (from :func:`to_plain`): :func:`dumps` writes it
-    with one ``repr``, which for finite doubles is their JSON text (``json`` writes a float
-    with ``float.__repr__``), instead of one encoder call and one type check per row."""
 
 
 _NUMBER_TYPES = {float, int, type(None)}
@@ -604,8 +598,6 @@ def dumps(obj, indent: int = 0) -> str:
                 return line
         items = [f"{inner}{json.dumps(k)}: {dumps(v, indent + 1)}" for k, v in obj.items()]
         return "{\n" + ",\n".join(items) + "\n" + pad + "}"
-    if type(obj) is _Rows and obj:  # the same text as the rows below, one C-level repr and replace
-        return "[\n" + inner + repr(obj)[1:-1].replace("], [", "],\n" + inner + "[") + "\n" + pad + "]"
     if isinstance(obj, list):
         if not obj or _is_row(obj):
             return json.dumps(obj, allow_nan=False)

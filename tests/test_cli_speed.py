@@ -1,5 +1,4 @@
-"""The CLI's start-up and output path (issue 18, items 3 and 4): what ``design`` imports,
-checked in fresh processes, and the answer's JSON written without per-row overhead.
+"""The CLI's start-up (issue 18, item 4): what ``design`` imports, checked in fresh processes.
 
 sympy (exact arithmetic), cvxpy (the Lipschitz LMI), matplotlib (figures) and the whole of
 scipy.signal cost most of a start-up; a floating-point design imports them only when it uses
@@ -12,7 +11,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -74,22 +72,3 @@ def test_scipy_signal_imported_after_a_deferred_place_poles_is_the_whole_package
     assert fresh.returncode == 0 and deferred.returncode == 0, deferred.stderr
     assert deferred.stderr.strip().splitlines()[-1] == fresh.stderr.strip().splitlines()[-1]
 
-
-def _plain(x):
-    if isinstance(x, dict):
-        return {k: _plain(v) for k, v in x.items()}
-    return [_plain(v) for v in x] if isinstance(x, list) else x
-
-
-@pytest.mark.parametrize("M", [np.random.default_rng(1).standard_normal((5, 4)),
-                               np.array([[-0.0, 1e-300, 1e16, 0.1], [1e22, 5e-324, -1.5, 3.0]]), np.zeros((3, 0)),
-                               np.zeros((0, 3)), np.array([[1.0]]), np.arange(7.0)[None, :], np.array([1 + 2j, 3 - 1j]),
-                               np.array([[1.0, np.inf]])], ids=lambda M: "x".join(map(str, M.shape)))
-def test_a_matrix_of_doubles_is_written_as_the_generic_writer_writes_its_rows(M):
-    """dumps' one-repr path for a matrix of finite doubles gives the text of the row-by-row path."""
-    from replication.design_cli import dumps, to_plain
-
-    obj = to_plain({"x": M, "y": [M, M], "z": {"w": M}})
-    text = dumps(obj)
-    assert text == dumps(_plain(obj))
-    assert json.loads(text)["z"]["w"] == json.loads(json.dumps(_plain(obj)))["z"]["w"]
