@@ -59,33 +59,48 @@ def test_lmi_certificates_recheck_by_eigenvalues(res):
 def _observers(res):
     th1, th2, pub = res.data["th1"], res.data["th2"], res.data["published_study"]
     lmi = res.data["lmi"]
-    yield lmi["z234"]["small"], th1["nec"]
-    yield lmi["z234"]["small"], th1["lit"]
+    yield lmi["z234"]["small"], th1["nec"], "necessity"
+    yield lmi["z234"]["small"], th1["lit"], "literal"
     for fn in ex.FUNCTIONALS:
-        yield lmi[fn]["small"], ex.Observer.from_design(lmi[fn]["design"], fn)
+        yield lmi[fn]["small"], lmi[fn]["design"], fn
     for run in th2["runs"].values():
-        yield lmi["z234"]["small"], ex.Observer.from_design(run["design"], "thm2")
-    yield lmi["z34"]["pub"], ex.Observer.from_design(pub["placed"], "placed")
-    yield lmi["z234"]["pub"], ex.Observer.from_design(pub["d_structured"], "structured")
+        yield lmi["z234"]["small"], run["design"], "thm2"
+    yield lmi["z34"]["pub"], pub["placed"], "placed"
+    yield lmi["z234"]["pub"], pub["d_structured"], "structured"
 
 
 def test_condition3_holds_for_every_observer_used(res):
     n = 0
-    for s, obs in _observers(res):
+    for s, obs, label in _observers(res):
         R = obs.P @ s.A - obs.N @ obs.P - obs.J @ s.C
-        assert np.max(np.abs(R)) <= COND3_RTOL * max(1.0, np.linalg.norm(s.A, 2)), obs.label
+        assert np.max(np.abs(R)) <= COND3_RTOL * max(1.0, np.linalg.norm(s.A, 2)), label
         assert np.allclose(obs.P, s.L - obs.E @ s.C, atol=1e-12) and np.allclose(obs.H, obs.P @ s.B, atol=1e-12)
+        assert ex.condition3_residual(s, obs) <= COND3_RTOL, label
         n += 1
     assert n == 8
 
 
 def test_free_parameter_observer_matches_the_design(res):
+    """core.assemble with the design's own Z1, Z2, Γ1 gives the design's observer, verified or not;
+    unverified it accepts what the design refuses (Γ1 = 0, N22 not Hurwitz)."""
+    from replication.errors import InvalidSystem, NumericallyUnreliable
+    from replication.observers import core
+
     s, d = res.data["lmi"]["z234"]["small"], res.data["lmi"]["z234"]["design"]
-    o = ex.observer_from_free_parameters(s, d.Z1, d.Z2, d.Gamma[:d.r_tilde], "same")
-    for k in ("N", "J", "H", "E", "P", "Gamma", "K_surface", "G"):
-        assert np.allclose(getattr(o, k), getattr(d, k), atol=1e-12), k
+    for verified in (True, False):
+        o = core.assemble(lp.SPEC, s, Z1=d.Z1, Z2=d.Z2, Gamma1=d.Gamma[:d.r_tilde], verified=verified)
+        for k in ("N", "J", "H", "E", "P", "Gamma", "K_surface", "G"):
+            assert np.allclose(getattr(o, k), getattr(d, k), atol=1e-12), k
     zh, y = np.array([0.3, -1.0, 2.0]), np.array([0.5, 1.5])
-    assert np.allclose(o.sliding_variable(zh[None, :], y[None, :])[0], d.sliding_variable(zh, y))
+    sim = ex.closed_loop(s, d, "same", t_end=0.05)
+    assert np.allclose(sim["ey"][-1], d.sliding_variable(sim["zhat"][-1], sim["x"][-1] @ s.C.T))
+    nec = res.data["th1"]["nec"]  # Γ = 0 and an unstable N22: only unverified
+    o = core.assemble(lp.SPEC, s, Z1=nec.Z1, Z2=nec.Z2, Gamma1=np.zeros((1, 1)), verified=False)
+    assert np.array_equal(o.N, nec.N) and not o.verification.ok
+    with pytest.raises(NumericallyUnreliable, match="not Hurwitz"):
+        core.verify(o)
+    with pytest.raises(InvalidSystem, match="stabilising"):
+        core.assemble(lp.SPEC, s, Z1=nec.Z1, Z2=nec.Z2, Gamma1=np.zeros((1, 1)))
 
 
 def test_gamma_star_is_bracketed_by_a_feasible_and_an_infeasible_solve(res):
@@ -256,7 +271,7 @@ def test_verdicts_resting_on_the_certificate_do_not_depend_on_it(verdicts, res):
 def test_the_stated_certificate_criterion_is_bounded_and_reproducible():
     """The least ||T||_F + tr R certificate at half the optimal margin: the same on two solves, with its
     own margin half the optimum, and a bounded Z2 (the maximum-margin point's T is not bounded)."""
-    b = ex.design_blocks(ex.robot("z234", ex.GAIN_SMALL))
+    b, _ = lp.lmi_data(ex.robot("z234", ex.GAIN_SMALL))
     a = lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], ex.GAIN_SMALL)
     c = lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], ex.GAIN_SMALL)
     assert a["feasible"] and "least" in a["criterion"]

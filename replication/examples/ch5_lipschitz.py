@@ -22,14 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-from scipy.signal import place_poles
 
 from .. import linalg
 from ..claims import ChoiceCheck, Recomputed
 from ..formatting import fmt_complex, fmt_matrix, fmt_num, fmt_value
 from ..observers import core
 from ..observers import lipschitz as lp
-from ..observers.backends import FloatOps
 from ..observers.partition import partition_L
 from ..simulate.nonlinear_sliding import simulate_nonlinear_sliding
 from ..simulate.sliding import simulate_sliding
@@ -37,8 +35,8 @@ from ..systems import LipschitzSystem
 from ..tolerances import LMI_MARGIN, LMI_RECHECK_RTOL, SLIDING_ZERO, TIME_RTOL, VERIFY_RTOL
 from ._common import Assumption, ChapterResult, FigureSpec, campaign_line
 
-__all__ = ["ROBOT", "FUNCTIONALS", "LinkNonlinearity", "Observer", "robot", "design_blocks", "observer_from_free_parameters",
-           "closed_loop", "polytope_certificate", "structured_lmi", "lipschitz_estimate", "place_z2", "run"]
+__all__ = ["ROBOT", "FUNCTIONALS", "LinkNonlinearity", "robot", "condition3_residual", "without_switching",
+           "closed_loop", "polytope_certificate", "structured_lmi", "lipschitz_estimate", "run"]
 
 # ------------------------------------------------------------------ data (assumptions ch5.robot, ch5.functionals)
 #: the flexible-joint robot, x = (motor angle, motor rate, link angle, link rate), y = (x1, x2)
@@ -83,8 +81,6 @@ GROWTH = 1e3
 IDENTITY_TOL = 1e-10
 #: assigned entries of N (counterexamples) must match to this (least-squares solves of 2 × 4 systems)
 ASSIGN_TOL = 1e-9
-#: G2 counts as rank 1 in place_z2 when σ2 ≤ RANK1_RTOL·σ1 (rounding of a structurally rank-1 G2)
-RANK1_RTOL = 1e-12
 #: integrator tolerances of the plant + observer runs (the figures resolve ~1e-4 of the signals;
 #: the reaching times and e_y = 0 are exact to rounding regardless, by the event location)
 SIM_RTOL, SIM_ATOL = 1e-7, 1e-10
@@ -213,157 +209,40 @@ def robot(functional: str, gain: float, delta=None) -> LipschitzSystem:
 
 
 # ------------------------------------------------------------------ observers
-@dataclass(frozen=True)
-class Observer:
-    """The observer (5.2): matrices, switching gain Γ = [Γ1; 0] and surface e_y = G y − K ẑ.
-
-    Parameters
-    ----------
-    N, J, H, E, P, Gamma, K_surface, G : ndarray
-    label : str
-    """
-
-    N: np.ndarray
-    J: np.ndarray
-    H: np.ndarray
-    E: np.ndarray
-    P: np.ndarray
-    Gamma: np.ndarray
-    K_surface: np.ndarray
-    G: np.ndarray
-    label: str
-
-    @classmethod
-    def from_design(cls, d, label: str, switching: bool = True) -> "Observer":
-        """From an ``ObserverDesign``; ``switching=False`` sets Γ = 0 (no sliding term)."""
-        Gam = d.Gamma if switching else np.zeros_like(d.Gamma)
-        return cls(d.N, d.J, d.H, d.E, d.P, Gam, d.K_surface, d.G, label)
-
-    @property
-    def r_tilde(self) -> int:
-        return self.K_surface.shape[0]
-
-    def sliding_variable(self, zhat, y):
-        """e_y = G y − K ẑ (4.12)/(5.8) (rows: times)."""
-        return np.asarray(y) @ self.G.T - np.asarray(zhat) @ self.K_surface.T
-
-    def residual(self, s: LipschitzSystem) -> float:
-        """Relative residual of Condition 3, ‖P A − N P − J C‖ / (‖P‖‖A‖ + ‖N‖‖P‖ + ‖J‖‖C‖)."""
-        R = self.P @ s.A - self.N @ self.P - self.J @ s.C
-        n2 = lambda M: float(np.linalg.norm(M, 2))  # noqa: E731
-        return n2(R) / (n2(self.P) * n2(s.A) + n2(self.N) * n2(self.P) + n2(self.J) * n2(s.C))
+def condition3_residual(s: LipschitzSystem, d) -> float:
+    """Relative residual of Condition 3, ‖P A − N P − J C‖ / (‖P‖‖A‖ + ‖N‖‖P‖ + ‖J‖‖C‖), of an observer
+    (an ``ObserverDesign``) on ``s``."""
+    R = d.P @ s.A - d.N @ d.P - d.J @ s.C
+    n2 = lambda M: float(np.linalg.norm(M, 2))  # noqa: E731
+    return n2(R) / (n2(d.P) * n2(s.A) + n2(d.N) * n2(d.P) + n2(d.J) * n2(s.C))
 
 
-def design_blocks(s: LipschitzSystem) -> dict:
-    """The core's quantities (the design's own route, Σ = [C Ā; C̄]) for a functional in
-    the thesis' form.
-
-    Parameters
-    ----------
-    s : LipschitzSystem
-
-    Returns
-    -------
-    dict
-        part (the partition), Psi, Sp = Σ⁺, Pr = I − ΣΣ⁺, F (2 × 2 blocks F_ij), G (G1, G2)
-        and Condition C's F22, G2, P1, P2 (5.24).
-
-    Raises
-    ------
-    ValueError
-        L not of the form [G C; L2] (Q ≠ I).
-    """
-    part = partition_L(s.L, s.C, None, lp.SPEC.sliding)
-    if part.transformed:
-        raise ValueError("the functional must already have the thesis' form L = [G C; L2]")
-    sk = core.float_skeleton(lp.SPEC.skeleton(s, s.L, FloatOps()))
-    factor = linalg.svd_factor(sk.Sigma, None, lp.SPEC.sigma_scale(s, sk))
-    F, G, Sp, Pr = core.fg_blocks(sk, factor, part.r_tilde, FloatOps())
-    lmi = lp.lmi_blocks(sk, factor, part, np.vstack([s.C, np.zeros_like(s.C)]))
-    return dict(part=part, Psi=sk.Psi, F=F, G=G, Sp=Sp, Pr=Pr, **lmi)
+def without_switching(d):
+    """The same observer with Γ = 0 (no sliding term)."""
+    return d.with_matrices(Gamma=np.zeros_like(d.Gamma))
 
 
-def observer_from_free_parameters(s: LipschitzSystem, Z1, Z2, Gamma1, label: str) -> Observer:
-    """The observer of §5.3 for given Z1, Z2, Γ1 without the design's Hurwitz/LMI checks
-    (for counterexamples): X = ΨΣ⁺ + Z(I − ΣΣ⁺) (5.40), N = F − Z G (5.41), J = K + N E,
-    P = L − E C, H = P B.
-
-    Parameters
-    ----------
-    s : LipschitzSystem
-    Z1, Z2 : array_like
-        r̃ × k and (p − r̃) × k.
-    Gamma1 : array_like
-        r̃ × r̃ (0 allowed: no switching term).
-    label : str
-
-    Returns
-    -------
-    Observer
-
-    Raises
-    ------
-    ValueError
-        Condition 3 fails by more than VERIFY_RTOL (relative).
-    """
-    bl = design_blocks(s)
-    part, F, G, Sp, Pr, Psi = bl["part"], bl["F"], bl["G"], bl["Sp"], bl["Pr"], bl["Psi"]
-    rt, p, r = part.r_tilde, s.p, s.r
-    Z1, Z2 = np.asarray(Z1, dtype=float).reshape(rt, -1), np.asarray(Z2, dtype=float).reshape(p - rt, -1)
-    X = np.vstack([Psi[:rt] @ Sp + Z1 @ Pr, Psi[rt:] @ Sp + Z2 @ Pr])
-    N = np.block([[F[0][0] - Z1 @ G[0], F[0][1] - Z1 @ G[1]], [F[1][0] - Z2 @ G[0], F[1][1] - Z2 @ G[1]]])
-    E, K = X[:, :r], X[:, r:2 * r]
-    P = s.L - E @ s.C
-    Gam = np.vstack([np.asarray(Gamma1, dtype=float).reshape(rt, rt), np.zeros((p - rt, rt))])
-    obs = Observer(N, K + N @ E, P @ s.B, E, P, Gam, np.hstack([np.eye(rt), np.zeros((rt, p - rt))]), part.G, label)
-    if not obs.residual(s) <= VERIFY_RTOL:
-        raise ValueError(f"{label}: Condition 3 fails (relative residual {obs.residual(s):.2g})")
-    return obs
-
-
-def _assign(s: LipschitzSystem, n11, n12, n21, n22_col, Gamma1, label: str) -> Observer:
-    """Z1, Z2 (least norm) that give N11 = n11, N12 = [n12 0], N21 = n21, N22 = [n22_col, (1, 0)] on the
-    robot with z = (x2, x3, x4): Z1 G and Z2 G move only N11, N12[0, 0], N21 and N22[:, 0]
-    (checked: the other entries are fixed by the data)."""
-    bl = design_blocks(s)
-    F, G = bl["F"], bl["G"]
-    W = np.column_stack([G[0][:, 0], G[1][:, 0]])  # the two moving directions
-    Z1 = np.linalg.lstsq(W.T, np.array([F[0][0][0, 0] - n11, F[0][1][0, 0] - n12]), rcond=None)[0][None, :]
-    rhs = np.column_stack([F[1][0][:, 0] - np.asarray(n21), F[1][1][:, 0] - np.asarray(n22_col)])
+def _assign(s: LipschitzSystem, n11, n12, n21, n22_col, Gamma1, label: str):
+    """The observer (5.2) with N11 = n11, N12 = [n12 0], N21 = n21, N22 = [n22_col, (1, 0)] on the robot
+    with z = (x2, x3, x4), without the design's Hurwitz/LMI checks (``core.assemble``, unverified):
+    Z1, Z2 of least norm, since Z1 G and Z2 G move only N11, N12[0, 0], N21 and N22[:, 0] (checked:
+    the other entries are fixed by the data); Condition 3 re-checked."""
+    bl, _ = lp.lmi_data(s)
+    W = np.column_stack([bl["G1"][:, 0], bl["G2"][:, 0]])  # the two moving directions
+    Z1 = np.linalg.lstsq(W.T, np.array([bl["F11"][0, 0] - n11, bl["F12"][0, 0] - n12]), rcond=None)[0][None, :]
+    rhs = np.column_stack([bl["F21"][:, 0] - np.asarray(n21), bl["F22"][:, 0] - np.asarray(n22_col)])
     Z2 = np.linalg.lstsq(W.T, rhs.T, rcond=None)[0].T
-    obs = observer_from_free_parameters(s, Z1, Z2, Gamma1, label)
+    obs = core.assemble(lp.SPEC, s, Z1=Z1, Z2=Z2, Gamma1=Gamma1, verified=False)
+    if not condition3_residual(s, obs) <= VERIFY_RTOL:
+        raise ValueError(f"{label}: Condition 3 fails (relative residual {condition3_residual(s, obs):.2g})")
     want = np.array([[n11, n12, 0.0], [n21[0], n22_col[0], 1.0], [n21[1], n22_col[1], 0.0]])
     if not np.allclose(obs.N, want, atol=ASSIGN_TOL):
         raise ValueError(f"{label}: the blocks of N cannot be assigned: got {fmt_matrix(obs.N)}")
     return obs
 
 
-def place_z2(F22, G2, poles) -> np.ndarray:
-    """Z2 with eig(F22 − Z2 G2) = ``poles`` when G2 has rank 1 (G2 = σ u vᵀ: Z2 = k uᵀ/σ).
-
-    Parameters
-    ----------
-    F22, G2 : ndarray
-    poles : sequence of float
-
-    Returns
-    -------
-    ndarray
-
-    Raises
-    ------
-    ValueError
-        G2 not of rank 1.
-    """
-    U, sv, Vt = np.linalg.svd(G2)
-    if not (sv[0] > 0 and (len(sv) < 2 or sv[1] <= RANK1_RTOL * sv[0])):
-        raise ValueError("place_z2 handles a rank-1 G2 only")
-    k = place_poles(F22.T, Vt[0][:, None], poles).gain_matrix.T[:, 0]
-    return np.outer(k, U[:, 0]) / sv[0]
-
-
 # ------------------------------------------------------------------ simulation
-def loop_equations(s: LipschitzSystem, obs: Observer, x0=X0, zhat0=None) -> dict:
+def loop_equations(s: LipschitzSystem, obs, x0=X0, zhat0=None) -> dict:
     """Plant (5.1) + observer (5.2) with u = sin t as X' = f(X) + Γσ, σ ∈ Sgn(K X), X = [x; ω; sin t; cos t].
 
     Returns
@@ -399,7 +278,7 @@ def loop_equations(s: LipschitzSystem, obs: Observer, x0=X0, zhat0=None) -> dict
     return dict(rhs=rhs, jac=jac, Gam=Gam, K=K, X0=X0_, error=lambda X: s.L @ X[:n] - X[n:n + p] - obs.E @ C @ X[:n])
 
 
-def closed_loop(s: LipschitzSystem, obs: Observer, t_end: float = T_END, x0=X0, zhat0=None) -> dict:
+def closed_loop(s: LipschitzSystem, obs, label: str, t_end: float = T_END, x0=X0, zhat0=None) -> dict:
     """Plant (5.1) + observer (5.2) with u = sin t (:func:`loop_equations`), integrated by the
     implicit nonlinear sliding-mode integrator; stops early when ‖e‖ > DIVERGED.
 
@@ -407,7 +286,10 @@ def closed_loop(s: LipschitzSystem, obs: Observer, t_end: float = T_END, x0=X0, 
     ----------
     s : LipschitzSystem
         With ``s.f`` a :class:`LinkNonlinearity`.
-    obs : Observer
+    obs : ObserverDesign
+        The observer (5.2) (its N, J, H, E, P, Γ, K_surface, G).
+    label : str
+        The run's name (figure legends).
     t_end : float
     x0 : array_like
     zhat0 : array_like, optional
@@ -428,12 +310,12 @@ def closed_loop(s: LipschitzSystem, obs: Observer, t_end: float = T_END, x0=X0, 
     y = x @ s.C.T
     zhat = w + y @ obs.E.T
     z = x @ s.L.T
-    return dict(t=r.t, x=x, z=z, zhat=zhat, e=z - zhat, ey=obs.sliding_variable(zhat, y),
-                reaching=float(r.reaching_times[0]) if rt else float("nan"),
-                stopped=float(r.stats.get("stopped_at", np.nan)), steps=r.n_steps, label=obs.label)
+    ey = y @ obs.G.T - zhat @ obs.K_surface.T  # e_y = G y − K ẑ (4.12)/(5.8), rows: times
+    return dict(t=r.t, x=x, z=z, zhat=zhat, e=z - zhat, ey=ey,
+                reaching=float(r.reaching_times[0]) if rt else float("nan"), stopped=float(r.stats.get("stopped_at", np.nan)), steps=r.n_steps, label=label)
 
 
-def off_surface_divergence(s: LipschitzSystem, obs: Observer, t_end: float = T_END) -> dict:
+def off_surface_divergence(s: LipschitzSystem, obs, t_end: float = T_END) -> dict:
     """A second integrator for a run that never reaches e_y = 0: with sgn(e_y) frozen at its
     initial sign the loop is a smooth ODE, integrated by ``scipy.integrate.solve_ivp`` (LSODA)
     with events at ‖e‖ = DIVERGED and at e_y = 0 (the latter would make the frozen sign invalid).
@@ -591,7 +473,7 @@ def _lmi_study() -> dict:
     out = {}
     for fn in FUNCTIONALS:
         pub, small = robot(fn, GAIN_PUBLISHED), robot(fn, GAIN_SMALL)
-        bl = design_blocks(pub)
+        bl, _ = lp.lmi_data(pub)
         conds = {c.label: c for c in lp.conditions(pub)}
         gstar, solves = lp.max_feasible_gamma(pub, hi=BISECTION_HI, rel=BISECTION_REL)
         margins = [lp.solve_lmi(bl["F22"], bl["G2"], bl["P1"], bl["P2"], g, depth=False).get("margin")
@@ -604,7 +486,11 @@ def _lmi_study() -> dict:
     return out
 
 
-def _necessity_observer(s: LipschitzSystem) -> Observer:
+#: the label of the necessity counterexample's observer and run
+NEC_LABEL = "Gamma = 0, N Hurwitz, N22 unstable"
+
+
+def _necessity_observer(s: LipschitzSystem):
     """Γ = 0, eig N = NEC_POLES, N22 = [NEC_N22_COL, (1, 0)] unstable: the char. polynomial
     s³ + k2 s² + k1 s + k0 of N = [n11 c 0; d1 −a 1; d2 −b 0] fixes n11, d1, d2."""
     k2, k1, k0 = np.poly(NEC_POLES)[1:]
@@ -612,7 +498,7 @@ def _necessity_observer(s: LipschitzSystem) -> Observer:
     c = NEC_N12
     n11 = a - k2
     n21 = ((b - a * n11 - k1) / c, -(k0 + b * n11) / c)
-    return _assign(s, n11, c, n21, NEC_N22_COL, np.zeros((1, 1)), "Gamma = 0, N Hurwitz, N22 unstable")
+    return _assign(s, n11, c, n21, NEC_N22_COL, np.zeros((1, 1)), NEC_LABEL)
 
 
 def _f_direction(s: LipschitzSystem, rt: int):
@@ -652,7 +538,7 @@ def sufficiency_run(s: LipschitzSystem, d, label: str) -> dict:
     rt = d.r_tilde
     sigma = -float(np.max(np.real(np.linalg.eigvals(d.N_blocks[rt:, rt:]))))
     t_sim = convergence_horizon(d, T_END)
-    sim = closed_loop(s, Observer.from_design(d, label), t_end=t_sim)
+    sim = closed_loop(s, d, label, t_end=t_sim)
     first, onset = sliding_events(sim["t"], sim["ey"], sim["reaching"])
     horizon = convergence_horizon(d, onset) if np.isfinite(onset) else np.inf
     at = np.flatnonzero(sim["t"] >= horizon * (1 - TIME_RTOL))
@@ -668,13 +554,13 @@ def _theorem1(lmi: dict) -> dict:
     """Sufficiency (the robot run, and Condition 1 read literally) and necessity (Γ = 0)."""
     s = lmi["z234"]["small"]
     d = lmi["z234"]["design"]
-    slide = closed_loop(s, Observer.from_design(d, "sliding, Gamma1 = 1"))
-    plain = closed_loop(s, Observer.from_design(d, "same N, Gamma = 0", switching=False))
+    slide = closed_loop(s, d, "sliding, Gamma1 = 1")
+    plain = closed_loop(s, without_switching(d), "same N, Gamma = 0")
     nec = _necessity_observer(s)
     b, c, _ = _f_direction(s, 1)
     vertices = [nec.N + th * np.outer(nec.P @ b, c) for th in (-GAIN_SMALL, GAIN_SMALL)]
     cert = polytope_certificate(vertices)
-    nec_run = closed_loop(s, nec)
+    nec_run = closed_loop(s, nec, NEC_LABEL)
     lit = _assign(s, LIT_N11, 0.0, (0.0, 0.0), LIT_N22_COL, np.array([[GAMMA1]]), "Condition 1 read literally, f = 0")
     lit_run = simulate_sliding(lit.N, -lit.Gamma, lit.K_surface, X0[1:], T_END, LIT_STEP)
     suff = [sufficiency_run(s, d if i == 0 else lp.design(s, Z2=Z2, sliding_gain=GAMMA1), label)
@@ -684,7 +570,7 @@ def _theorem1(lmi: dict) -> dict:
                 eydot=_reaching_sup(s, nec, nec_run), sufficiency=suff)
 
 
-def _reaching_sup(s: LipschitzSystem, obs: Observer, sim: dict) -> float:
+def _reaching_sup(s: LipschitzSystem, obs, sim: dict) -> float:
     """sup over the second half of the run of e_y ė_y / |e_y| (Condition 2 needs it ≤ −η < 0)."""
     K = obs.K_surface
     y = sim["x"] @ s.C.T
@@ -700,8 +586,8 @@ def _theorem2(lmi: dict) -> dict:
     """Conditions A, B, C hold; Z1 gives N11 = +1: Γ1 = 0.5 diverges, Γ1 = 2 converges."""
     s = lmi["z234"]["small"]
     bl = lmi["z234"]["blocks"]
-    W = np.column_stack([bl["G"][0][:, 0], bl["G"][1][:, 0]])
-    Z1 = np.linalg.lstsq(W.T, np.array([bl["F"][0][0][0, 0] - THM2_N11, 0.0]), rcond=None)[0][None, :]
+    W = np.column_stack([bl["G1"][:, 0], bl["G2"][:, 0]])
+    Z1 = np.linalg.lstsq(W.T, np.array([bl["F11"][0, 0] - THM2_N11, 0.0]), rcond=None)[0][None, :]
     runs = {}
     for g1 in (THM2_GAMMA1_SMALL, THM2_GAMMA1_LARGE):
         d = lp.design(s, Z1=Z1, sliding_gain=g1)
@@ -710,13 +596,13 @@ def _theorem2(lmi: dict) -> dict:
             run = sufficiency_run(s, d, label)
             runs[g1] = dict(design=d, sim=run["sim"], converged=run)
         else:
-            runs[g1] = dict(design=d, sim=closed_loop(s, Observer.from_design(d, label)))
+            runs[g1] = dict(design=d, sim=closed_loop(s, d, label))
     bad = runs[THM2_GAMMA1_SMALL]
-    bad["smooth"] = off_surface_divergence(s, Observer.from_design(bad["design"], "frozen sign"))
+    bad["smooth"] = off_surface_divergence(s, bad["design"])
     others = []
     for label, Z2 in certificate_choices(s, bl, GAIN_SMALL)[1:]:
         d = lp.design(s, Z1=Z1, Z2=Z2, sliding_gain=THM2_GAMMA1_SMALL)
-        sim = closed_loop(s, Observer.from_design(d, f"N11 = +1, Gamma1 = {THM2_GAMMA1_SMALL:g}, {label}"))
+        sim = closed_loop(s, d, f"N11 = +1, Gamma1 = {THM2_GAMMA1_SMALL:g}, {label}")
         others.append((label, bool(np.isfinite(sim["stopped"]) and _enorm(sim) > DIVERGED)))
     return dict(Z1=Z1, runs=runs, lyap=_lyapunov_sampling(lmi["z234"]), other_certificates=others)
 
@@ -758,7 +644,7 @@ def _published(lmi: dict) -> dict:
     f; the structured LMI gives a certified sliding observer."""
     e34 = lmi["z34"]
     s, bl = e34["pub"], e34["blocks"]
-    Z2 = place_z2(bl["F22"], bl["G2"], PLACED_POLES)
+    Z2 = linalg.place_output_injection(bl["F22"], bl["G2"], PLACED_POLES, lp.SPEC.n22_label).Z
     d_placed = lp.design(s, Z2=Z2)
     N = d_placed.N
     v = np.linalg.svd(N)[2][-1]  # right singular vector of σ_min(N)
@@ -770,13 +656,13 @@ def _published(lmi: dict) -> dict:
     A_err = N + d_placed.P[:, 2:4] @ Delta  # f̃ = (0, 0, Δ e): e' = (N + P Δ) e exactly
     tt = np.linspace(0.0, 5.0, 101)
     e_lin = np.array([scipy.linalg.expm(A_err * t) @ X0[2:] for t in tt])
-    own = closed_loop(s, Observer.from_design(d_placed, "N22 placed at {-1, -2}, robot's own f"))
+    own = closed_loop(s, d_placed, "N22 placed at {-1, -2}, robot's own f")
     e234 = lmi["z234"]
     s2, bl2 = e234["pub"], e234["blocks"]
     b, _, c1 = _f_direction(s2, 1)
     st = structured_lmi(bl2["F22"], bl2["G2"], bl2["P1"], bl2["P2"], b, c1, GAIN_PUBLISHED)
     d_st = lp.design(s2, Z2=st["Z2"], sliding_gain=GAMMA1)
-    st_run = closed_loop(s2, Observer.from_design(d_st, "structured LMI, sliding, Gamma1 = 1"))
+    st_run = closed_loop(s2, d_st, "structured LMI, sliding, Gamma1 = 1")
     return dict(placed=d_placed, sigma_min=float(np.linalg.svd(N)[1][-1]), Delta=Delta, delta=float(delta),
                 lin_system=lin, A_err=A_err, lin_t=tt, lin_e=e_lin, own=own, structured=st, d_structured=d_st,
                 structured_run=st_run, lip_lin=float(np.linalg.norm(Delta, 2)))
@@ -915,7 +801,8 @@ def _thm1_claims(lmi: dict, th1: dict) -> dict:
                     "printed, 'ė_1(t) = N22 e_1(t) + P_q(f̃) → 0', it asks only ė_1 → 0, which does not give e_1 → 0"),
         note=(f"With Condition 1 read as the proof reads it (e_1 → 0), sufficiency holds: e_y = 0 after t_s and e_1 → 0 "
               f"give e → 0, as the run shows. Read literally it fails: with f = 0 (the robot's linear part) and the free parameters giving "
-              f"N = {fmt_matrix(lit.N, 3)}, Gamma1 = {GAMMA1:g} (Condition 3: relative residual {lit.residual(s):.1e}; "
+              f"N = {fmt_matrix(lit.N, 3)}, Gamma1 = {GAMMA1:g} (Condition 3: relative residual "
+              f"{condition3_residual(s, lit):.1e}; "
               f"Condition 2 with eta = Gamma1 for every e(0), since N12 = 0), from e(0) = (1, 1, 1) e_y reaches 0 at "
               f"t_s = {_f3(lr.reaching_times[0])} s, after which ė_1 = N22 e_1 = {fmt_matrix(e1dot_end[None, :], 3)} "
               f"(→ 0, Condition 1 as printed) while e_1 = {fmt_matrix(e1_end[None, :], 3)} ↛ 0 "
@@ -943,7 +830,8 @@ def _necessity_claim(lmi: dict, th1: dict) -> Recomputed:
         display=(f"Gamma = 0, eig N = {_modes(nec.N)}, eig N22 = {_modes(nec.N[1:, 1:])}: ||e({T_END:g} s)|| = "
                  f"{_enorm(nr):.1e} (||e(0)|| = {_enorm(nr, 0):.3g}) although Conditions 1 and 2 fail"),
         counterexample=(f"robot, z = (x2, x3, x4), g = {GAIN_SMALL} (Conditions A, B hold), observer (5.2) with Gamma = 0 "
-                        f"and N = {fmt_matrix(nec.N, 3)} (Condition 3 relative residual {nec.residual(s):.1e}): a common "
+                        f"and N = {fmt_matrix(nec.N, 3)} (Condition 3 relative residual "
+                        f"{condition3_residual(s, nec):.1e}): a common "
                         f"quadratic Lyapunov function for e' = (N + theta P b c^T) e, theta in [-g, g] (f̃ = b phi, "
                         f"phi = theta c^T e by the mean value theorem) exists with margin {_f3(cert['margin'])} "
                         f"(re-checked: max eigenvalue {cert['max_eig']:.2e}), so e → 0 for every x(0), ẑ(0), u; "

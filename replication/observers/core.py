@@ -25,6 +25,9 @@ design.
 """
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import linalg
@@ -43,7 +46,8 @@ from .stabilisation import GivenZ2, Stabilisation, StabilisationContext
 
 sp = lazy_import("sympy")
 
-__all__ = ["design", "conditions", "exact_design", "check_rtol", "verify", "fg_blocks", "float_skeleton"]
+__all__ = ["design", "conditions", "exact_design", "check_rtol", "verify", "fg_blocks", "float_skeleton", "prepare",
+           "Prepared", "assemble", "general_solution"]
 
 
 # ------------------------------------------------------------------ inputs
@@ -290,16 +294,129 @@ def _design_as_given(spec, system, rtol, exact, given, options) -> ObserverDesig
     poles, Z1, Z2, sliding_gain, Gamma1 = (given[k] for k in ("poles", "Z1", "Z2", "sliding_gain", "Gamma1"))
     check_block_scales(spec, system, rtol)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # overflow is caught by _finite below
-        part = partition_L(system.L, system.C, rtol, spec.sliding)
-        sk = float_skeleton(spec.skeleton(system, part.Q @ system.L, FloatOps(rtol), **options))
-        _finite("Sigma, Psi, Lambda, Phi", sk.Sigma, sk.Psi, sk.Lam, sk.Phi)
-        factor = linalg.svd_factor(sk.Sigma, rtol, spec.sigma_scale(system, sk))
+        part, sk, factor = prepare(spec, system, rtol, **options)
         conds, F, G, Sp, Pr = _decide(spec, system, part, sk, factor, rtol, exact, options, refuse=True)
         Gam1 = sliding_gain_matrix(spec, part.r_tilde, sliding_gain, Gamma1)
         stab = _stabilise(spec, system, sk, factor, part, F, G, rtol, poles, Z2, options)
         d = _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, tuple(conds), rtol)
         _finite("the observer matrices", *d.matrices.values())
         return verify(d)
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """What every design and every condition starts from: the partition of step 1, the
+    chapter's Σ, Ψ, Λ, Φ in floating point for Q L, and the one SVD of Σ.
+
+    Attributes
+    ----------
+    part : Partition
+    sk : Skeleton
+        Float arrays (:func:`float_skeleton`).
+    factor : linalg.SVDFactor
+        Σ factorised once, with the chapter's scale for its rank tolerance (:meth:`Spec.sigma_scale`).
+    """
+
+    part: Partition
+    sk: Skeleton
+    factor: linalg.SVDFactor
+
+    def __iter__(self):  # unpacks as (part, sk, factor)
+        return iter((self.part, self.sk, self.factor))
+
+
+def prepare(spec: Spec, system, rtol=None, *, part: Partition | None = None, **options) -> Prepared:
+    """Step 1 (partition L = [L1; L2]), the chapter's skeleton for Q L and the SVD of Σ.
+
+    The preparation every design (:func:`design`), every deciding condition
+    (:func:`deciding_conditions`) and the chapter's own studies of its blocks share.
+
+    Parameters
+    ----------
+    spec : Spec
+    system : object
+    rtol : float, optional
+        Relative rank tolerance.
+    part : Partition, optional
+        Step 1 when the caller has it already (:func:`partition_L` with the same ``rtol``).
+    **options
+        Chapter options (``spec.design_options()``).
+
+    Returns
+    -------
+    Prepared
+
+    Raises
+    ------
+    NumericallyUnreliable
+        Σ, Ψ, Λ or Φ has non-finite entries (overflow).
+    """
+    part = partition_L(system.L, system.C, rtol, spec.sliding) if part is None else part
+    sk = float_skeleton(spec.skeleton(system, part.Q @ system.L, FloatOps(rtol), **options))
+    _finite("Sigma, Psi, Lambda, Phi", sk.Sigma, sk.Psi, sk.Lam, sk.Phi)
+    return Prepared(part, sk, linalg.svd_factor(sk.Sigma, rtol, spec.sigma_scale(system, sk)))
+
+
+def assemble(spec: Spec, system, *, Z2, Z1=None, Gamma1=None, sliding_gain=None, tol=None, verified: bool = True,
+             **options) -> ObserverDesign:
+    """The observer for free parameters the caller chose: steps 1, 3 and 5–10 with Z2 given
+    and without the decisions of steps 2–4.
+
+    X_i = Ψ_i Σ⁺ + Z_i (I − ΣΣ⁺) and N_ij = F_ij − Z_i G_j for the given Z1, Z2, then the
+    chapter's matrices as :func:`design` assembles them.  With ``verified`` (the default) the
+    result passes :func:`verify` like any design; ``verified=False`` returns it unchecked, for
+    counterexamples that need an observer the design would refuse (N22 not Hurwitz, Γ1 = 0):
+    the caller then measures what it claims (e.g. the Theorem 1 residuals).
+
+    Parameters
+    ----------
+    spec : Spec
+    system : object
+    Z2 : (p − r̃, k) array_like
+    Z1 : (r̃, k) array_like, optional
+        Zero by default.
+    Gamma1 : (r̃, r̃) array_like, optional
+        The sliding gain; checked to be stabilising only when ``verified`` (any r̃ × r̃ matrix,
+        0 included, otherwise).
+    sliding_gain : float, optional
+        Γ1 = gamma_sign · sliding_gain · I instead (as for :func:`design`).
+    tol : float, optional
+        Relative rank tolerance.
+    verified : bool, optional
+    **options
+        Chapter options (``spec.design_options()``).
+
+    Returns
+    -------
+    ObserverDesign
+        Its ``conditions`` are empty (none was decided); unverified, its ``verification``
+        says so (``ok`` is False).
+
+    Raises
+    ------
+    InvalidSystem
+        Bad shapes or gains.
+    NumericallyUnreliable
+        ``verified`` and the observer fails its self-check.
+    """
+    _check_system(spec, system)
+    rtol = check_rtol(tol)
+    part, sk, factor = prepare(spec, system, rtol, **options)
+    rt = part.r_tilde
+    F, G, Sp, Pr = fg_blocks(sk, factor, rt, FloatOps(rtol))
+    if verified or Gamma1 is None:
+        Gam1 = sliding_gain_matrix(spec, rt, sliding_gain, Gamma1)
+    else:
+        Gam1 = np.asarray(Gamma1, dtype=float).reshape(rt, rt)
+    ctx = StabilisationContext(F[1][1], G[1], spec.n22_label, rtol, {}, discrete(system.domain))
+    stab = GivenZ2(linalg.as_float_matrix(Z2, "Z2") if np.size(Z2) else np.zeros(np.shape(Z2))).stabilise(ctx)
+    d = _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, (), rtol)
+    _finite("the observer matrices", *d.matrices.values())
+    if verified:
+        return verify(d)
+    unchecked = dataclasses.replace(d.verification, failures=("not verified: assembled for given free parameters "
+                                                              "(core.assemble with verified=False)",))
+    return dataclasses.replace(d, verification=unchecked)
 
 
 def check_block_scales(spec: Spec, system, rtol=None) -> None:
@@ -438,9 +555,7 @@ def _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, conds, rtol)
     Z1 = np.zeros((rt, k)) if Z1 is None or (rt == 0 and np.size(Z1) == 0) else linalg.as_float_matrix(Z1, "Z1")
     if Z1.shape != (rt, k):
         raise InvalidSystem(f"Z1: must be {rt}x{k} (r~ rows, one column per row of Sigma), got {Z1.shape[0]}x{Z1.shape[1]}")
-    Psi = sk.Psi
-    X = np.vstack([Psi[:rt] @ Sp + Z1 @ Pr, Psi[rt:] @ Sp + stab.Z2 @ Pr])
-    N = np.block([[F[0][0] - Z1 @ G[0], F[0][1] - Z1 @ G[1]], [F[1][0] - stab.Z2 @ G[0], stab.N22]])
+    X, N = general_solution(FloatOps(rtol), sk, F, G, Sp, Pr, Z1, stab.Z2, rt, stab.N22)
     named = _split_columns(spec, system, X)
     m = spec.assemble(system, N, named, FloatOps(rtol), sk, part.Q @ system.L)
     Q = part.Q
@@ -454,6 +569,33 @@ def _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, conds, rtol)
     extras = {k_: np.asarray(sk.extras[k_]) for k_ in spec.exposed_extras}
     verification = Verification({}, VERIFY_RTOL, None, 0.0, (), POLE_RTOL)
     return ObserverDesign(spec.kind, system, rt, Q, part.G, back, blocks, stab, conds, verification, spec, extras)
+
+
+def general_solution(ops, sk: Skeleton, F, G, Sp, Pr, Z1, Z2, r_tilde: int, N22=None):
+    """Steps 5–6 in either arithmetic: X_i = Ψ_i Σ⁺ + Z_i (I − ΣΣ⁺) (the general solution of
+    X Σ = Ψ) and N_ij = F_ij − Z_i G_j (step 3 of the module docstring; (5.40), (5.41) in Chapter 5).
+
+    Parameters
+    ----------
+    ops : FloatOps or ExactOps
+    sk : Skeleton
+    F, G, Sp, Pr
+        From :func:`fg_blocks`.
+    Z1, Z2 : matrix
+        The free parameters (r̃ × k and (p − r̃) × k).
+    r_tilde : int
+    N22 : matrix, optional
+        F22 − Z2 G2 as the stabilisation formed it (default: formed here).
+
+    Returns
+    -------
+    (X, N)
+    """
+    rt, Psi = r_tilde, sk.Psi
+    X = ops.vstack(Psi[:rt, :] @ Sp + Z1 @ Pr, Psi[rt:, :] @ Sp + Z2 @ Pr)
+    N22 = F[1][1] - Z2 @ G[1] if N22 is None else N22
+    N = block(ops, [[F[0][0] - Z1 @ G[0], F[0][1] - Z1 @ G[1]], [F[1][0] - Z2 @ G[0], N22]])
+    return X, N
 
 
 def _split_columns(spec, system, X) -> dict:
@@ -491,8 +633,6 @@ def verify(d: ObserverDesign) -> ObserverDesign:
     ----------
     d : ObserverDesign
     """
-    import dataclasses
-
     # each gate once ("not v <= tol" so that NaN fails), then its message and its tag
     rel = d.relative_residuals()
     bad_rel = {k: v for k, v in rel.items() if not v <= VERIFY_RTOL}
@@ -603,16 +743,13 @@ def _normalised(spec, system):
 
 
 def _on_normalised(c: Condition) -> Condition:
-    import dataclasses
-
     return dataclasses.replace(c, detail="decided on the normalised data (exact powers of two: units of time, outputs "
                                          "and functionals): " + c.detail)
 
 
 def deciding_conditions(spec: Spec, system, part: Partition, *, exact: bool = False, rtol=None) -> list[Condition]:
     """The deciding forms exactly as :func:`design` evaluates them (the same code)."""
-    sk = float_skeleton(spec.skeleton(system, part.Q @ system.L, FloatOps(rtol)))
-    factor = linalg.svd_factor(sk.Sigma, rtol, spec.sigma_scale(system, sk))
+    _, sk, factor = prepare(spec, system, rtol, part=part)
     conds, *_ = _decide(spec, system, part, sk, factor, rtol, exact, {}, refuse=False)
     return conds
 
@@ -695,8 +832,7 @@ def exact_design(spec: Spec, system, Z1=None, Z2=None, **options) -> dict:
         Z2 = ops.zeros(p - rt, k)
     Z1 = ops.zeros(rt, k) if Z1 is None else ops.asmatrix(Z1)
     Z2 = ops.asmatrix(Z2)
-    X = ops.vstack(sk.Psi[:rt, :] @ Sp + Z1 @ Pr, sk.Psi[rt:, :] @ Sp + Z2 @ Pr)
-    N = block(ops, [[F[0][0] - Z1 @ G[0], F[0][1] - Z1 @ G[1]], [F[1][0] - Z2 @ G[0], F[1][1] - Z2 @ G[1]]])
+    X, N = general_solution(ops, sk, F, G, Sp, Pr, Z1, Z2, rt)
     named = _split_columns(spec, system, X)
     m = spec.assemble(system, N, named, ops, sk, system.exact["L"])
     Cx = system.exact["C"]

@@ -35,6 +35,8 @@ certifies it (Z2 = R⁻¹T then stays bounded: ‖Z2‖ ≈ 11 at n = 512, BENCH
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from ..conditions import Condition, Form, Role
@@ -50,7 +52,8 @@ from .unknown_input import UnknownInputSpec
 
 __all__ = ["compressed", "reduced_blocks", "infeasibility_depth", "lmi_conditions", "SPEC", "LipschitzSpec", "LipschitzLMI", "design", "conditions", "lmi_blocks", "lmi_matrix", "lmi_condition",
            "solve_lmi", "solve_lmi_for_gamma", "least_norm_certificate", "certificate_margin", "printed_lmi_conforms",
-           "max_feasible_gamma", "CERTIFICATE_MARGIN_FRACTION"]
+           "max_feasible_gamma", "CERTIFICATE_MARGIN_FRACTION", "omega", "lmi_data", "lmi_variables",
+           "margin_constraints", "margin_problem", "solve_clarabel", "recheck", "lmi_decision", "SOLVER_ERROR"]
 
 LMI_LABEL = "(5.20) derived"
 #: When the solver gives no answer at γ (Clarabel fails for γ of 1e8 on the robot), the LMI is
@@ -93,7 +96,7 @@ def lmi_matrix(R, T, beta1, beta2, F22, G2, P1, P2, gamma):
 
 
 def lmi_blocks(sk, factor, part, Omega) -> dict:
-    """F22, G2 from the core and P1 = L2 − Ψ2 Σ⁺ Ω, P2 = (I − ΣΣ⁺) Ω of (5.24): P_q = P1 − Z2 P2 (5.28).
+    """F11 … G2 from the core and P1 = L2 − Ψ2 Σ⁺ Ω, P2 = (I − ΣΣ⁺) Ω of (5.24): P_q = P1 − Z2 P2 (5.28).
 
     Parameters
     ----------
@@ -106,13 +109,14 @@ def lmi_blocks(sk, factor, part, Omega) -> dict:
     Returns
     -------
     dict
-        F22, G2, P1, P2.
+        F11, F12, F21, F22, G1, G2 (the blocks of N = F − Z G, (5.41)) and Condition C's P1, P2.
     """
     rt = part.r_tilde
     F, G, Sp, Pr = core.fg_blocks(sk, factor, rt, FloatOps())
     L2 = np.asarray(sk.extras["L"])[rt:]
     Psi2 = np.asarray(sk.Psi)[rt:]
-    return dict(F22=F[1][1], G2=G[1], P1=L2 - Psi2 @ Sp @ Omega, P2=Pr @ Omega)
+    return dict(F11=F[0][0], F12=F[0][1], F21=F[1][0], F22=F[1][1], G1=G[0], G2=G[1], P1=L2 - Psi2 @ Sp @ Omega,
+                P2=Pr @ Omega)
 
 
 def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True, certificate: str = "least-norm",
@@ -147,27 +151,20 @@ def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True, certificate: str = 
     ValueError
         ``certificate`` is neither "least-norm" nor "max-margin".
     """
-    import cvxpy as cp
-
     m, k = F22.shape[0], G2.shape[0]
     if m == 0:  # p − r̃ = 0: no e_1, so Condition C has nothing to constrain (Z2 is empty)
         return dict(status="vacuous (p - r~ = 0: no e_1)", feasible=True, margin=float("inf"), vacuous=True,
                     R=np.zeros((0, 0)), T=np.zeros((0, k)), beta1=1.0, beta2=1.0, Z2=np.zeros((0, k)),
                     max_eig_M=None, min_eig_R=None, criterion="vacuous (no e_1)", certificate_margin=None)
     G2r, P1c, P2c, U = reduced_blocks(G2, P1, P2)
-    R, Tr = cp.Variable((m, m), symmetric=True), cp.Variable((m, U.shape[1]))
-    b1, b2, t = cp.Variable(nonneg=True), cp.Variable(nonneg=True), cp.Variable()
-    M = lmi_matrix(R, Tr, b1, b2, F22, G2r, P1c, P2c, gamma)
-    size = M.shape[0]
-    cons = [R << np.eye(m), R >> t * np.eye(m), (M + M.T) / 2 << -t * np.eye(size), b1 >= t, b2 >= t]
-    prob = cp.Problem(cp.Maximize(t), cons)
-    try:
-        prob.solve(solver=cp.CLARABEL)
-    except cp.error.SolverError as exc:
-        return dict(status=f"solver error: {exc}", feasible=False, margin=None)
-    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or t.value is None:
-        return dict(status=prob.status, feasible=False, margin=None,
-                    depth=infeasibility_depth(F22, G2, P1, P2, gamma) if depth else None)
+    reduced = partial(lmi_matrix, F22=F22, G2=G2r, P1=P1c, P2=P2c, gamma=gamma)
+    prob, R, Tr, (b1, b2), t = margin_problem(reduced, m, U.shape[1], 2)
+    failure = solve_clarabel(prob, t)
+    if failure is not None:
+        out = dict(status=failure, feasible=False, margin=None)
+        if not failure.startswith(SOLVER_ERROR):  # (no second solve after the solver raised)
+            out["depth"] = infeasibility_depth(F22, G2, P1, P2, gamma) if depth else None
+        return out
     t_opt, point, criterion = float(t.value), (R.value, Tr.value, float(b1.value), float(b2.value)), "maximum margin"
     if certificate == "least-norm" and t_opt > LMI_MARGIN:
         chosen = least_norm_certificate(F22, G2r, P1c, P2c, gamma, fraction * t_opt)
@@ -178,7 +175,8 @@ def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True, certificate: str = 
     elif certificate not in ("least-norm", "max-margin"):
         raise ValueError(f"certificate must be 'least-norm' or 'max-margin', not {certificate!r}")
     Rv, Tv, bv1, bv2 = point
-    sol = _recheck(prob.status, t_opt, Rv, Tv @ U.T, bv1, bv2, F22, G2, P1, P2, gamma)
+    full = partial(lmi_matrix, F22=F22, G2=G2, P1=P1, P2=P2, gamma=gamma)
+    sol = recheck(full, prob.status, t_opt, Rv, Tv @ U.T, dict(beta1=bv1, beta2=bv2))
     sol["criterion"] = criterion
     sol["certificate_margin"] = certificate_margin(sol) if sol.get("Z2") is not None else None
     if not sol["feasible"] and depth:
@@ -211,17 +209,10 @@ def least_norm_certificate(F22, G2, P1, P2, gamma, margin: float):
     import cvxpy as cp
 
     m = F22.shape[0]
-    R, T = cp.Variable((m, m), symmetric=True), cp.Variable((m, G2.shape[0]))
-    b1, b2 = cp.Variable(nonneg=True), cp.Variable(nonneg=True)
+    R, T, (b1, b2) = lmi_variables(m, G2.shape[0], 2)
     M = lmi_matrix(R, T, b1, b2, F22, G2, P1, P2, gamma)
-    cons = [R << np.eye(m), R >> margin * np.eye(m), (M + M.T) / 2 << -margin * np.eye(M.shape[0]), b1 >= margin,
-            b2 >= margin]
-    prob = cp.Problem(cp.Minimize(cp.norm(T, "fro") + cp.trace(R)), cons)
-    try:
-        prob.solve(solver=cp.CLARABEL)
-    except cp.error.SolverError:
-        return None
-    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or T.value is None:
+    prob = cp.Problem(cp.Minimize(cp.norm(T, "fro") + cp.trace(R)), margin_constraints(R, M, (b1, b2), margin))
+    if solve_clarabel(prob, T) is not None:
         return None
     return R.value, T.value, float(b1.value), float(b2.value)
 
@@ -313,31 +304,195 @@ def infeasibility_depth(F22, G2, P1, P2, gamma) -> float | None:
 
     m = F22.shape[0]
     G2r, P1c, P2c, U = reduced_blocks(G2, P1, P2)
-    R, Tr = cp.Variable((m, m), symmetric=True), cp.Variable((m, U.shape[1]))
-    b1, b2, t = cp.Variable(nonneg=True), cp.Variable(nonneg=True), cp.Variable()
+    R, Tr, (b1, b2) = lmi_variables(m, U.shape[1], 2)
+    t = cp.Variable()
     M = lmi_matrix(R, Tr, b1, b2, F22, G2r, P1c, P2c, gamma)
     cons = [R >> 0, cp.trace(R) + b1 + b2 == 1, (M + M.T) / 2 << -t * np.eye(M.shape[0])]
     prob = cp.Problem(cp.Maximize(t), cons)
-    try:
-        prob.solve(solver=cp.CLARABEL)
-    except cp.error.SolverError:
-        return None
-    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or t.value is None:
+    if solve_clarabel(prob, t) is not None:
         return None
     scale = max(1.0, *(float(np.linalg.norm(X, 2)) for X in (F22, G2, P1, P2) if X.size))
     return float(-t.value) / scale
 
 
-def _recheck(status, t, R, T, b1, b2, F22, G2, P1, P2, gamma) -> dict:
+# ---------------------------------------------- the LMI machinery (also of the Stein form)
+#: how :func:`solve_clarabel` reports that the solver raised
+SOLVER_ERROR = "solver error: "
+
+
+def lmi_variables(m: int, k: int, multipliers: int):
+    """The unknowns of Condition C's LMIs, created in this order: R ((m × m), symmetric), T = R Z2
+    (m × k) and the nonnegative S-procedure multipliers β.
+
+    Parameters
+    ----------
+    m, k : int
+    multipliers : int
+        The number of β.
+
+    Returns
+    -------
+    (R, T, tuple of β) : cvxpy variables
+    """
+    import cvxpy as cp
+
+    return (cp.Variable((m, m), symmetric=True), cp.Variable((m, k)),
+            tuple(cp.Variable(nonneg=True) for _ in range(multipliers)))
+
+
+def margin_constraints(R, M, multipliers, s) -> list:
+    """The LMI with margin s (a variable t or a number): R ≼ I (the LMI is homogeneous), R ≽ s I,
+    sym(M) ≼ −s I and every β ≥ s.
+
+    Parameters
+    ----------
+    R : cvxpy variable
+    M : cvxpy expression
+        The LMI matrix.
+    multipliers : sequence of cvxpy variables
+        The β.
+    s : cvxpy variable or float
+
+    Returns
+    -------
+    list of cvxpy constraints
+    """
+    m = R.shape[0]
+    cons = [R << np.eye(m), R >> s * np.eye(m), (M + M.T) / 2 << -s * np.eye(M.shape[0])]
+    return cons + [b >= s for b in multipliers]
+
+
+def margin_problem(matrix, m: int, k: int, multipliers: int):
+    """Maximise t subject to :func:`margin_constraints` for the LMI ``matrix(R, T, *β)``: feasible
+    iff the optimal t > ``LMI_MARGIN``.
+
+    Parameters
+    ----------
+    matrix : callable
+        (R, T, β…) → the LMI matrix (cvxpy expression).
+    m, k : int
+        The sizes of R (m × m) and T (m × k).
+    multipliers : int
+        The number of β.
+
+    Returns
+    -------
+    (problem, R, T, tuple of β, t)
+    """
+    import cvxpy as cp
+
+    R, T, betas = lmi_variables(m, k, multipliers)
+    t = cp.Variable()
+    M = matrix(R, T, *betas)
+    return cp.Problem(cp.Maximize(t), margin_constraints(R, M, betas, t)), R, T, betas, t
+
+
+def solve_clarabel(prob, *required) -> str | None:
+    """Solve ``prob`` with Clarabel: None when it has a solution (status optimal or optimal
+    inaccurate, and every variable of ``required`` has a value), otherwise why not — cvxpy's
+    status, or ``SOLVER_ERROR`` and the message when the solver raised.
+
+    Parameters
+    ----------
+    prob : cvxpy.Problem
+    *required : cvxpy variables
+
+    Returns
+    -------
+    str or None
+    """
+    import cvxpy as cp
+
+    try:
+        prob.solve(solver=cp.CLARABEL)
+    except cp.error.SolverError as exc:
+        return f"{SOLVER_ERROR}{exc}"
+    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or any(v.value is None for v in required):
+        return prob.status
+    return None
+
+
+def recheck(matrix, status, t: float, R, T, multipliers: dict) -> dict:
+    """The solver's point re-checked by eigenvalues, never taken on its word: feasible iff
+    t > ``LMI_MARGIN``, λ_max(sym M) < −``LMI_RECHECK_RTOL``·max(1, ‖M‖), λ_min(R) >
+    ``LMI_RECHECK_RTOL`` and every β > 0, with M = ``matrix(R, T, *β)`` assembled in numpy
+    on the full (unreduced) data.
+
+    Parameters
+    ----------
+    matrix : callable
+        (R, T, β…) → the LMI matrix.
+    status : str
+        The solver's status.
+    t : float
+        The optimal margin.
+    R, T : ndarray
+    multipliers : dict
+        name → β (in the LMI's order).
+
+    Returns
+    -------
+    dict
+        status, feasible, margin t, R (symmetrised), T, the β by name, Z2 = R⁻¹ T (None unless
+        R > 0), max_eig_M, min_eig_R.
+    """
     Rs = (R + R.T) / 2
-    Mn = lmi_matrix(Rs, T, b1, b2, F22, G2, P1, P2, gamma)
+    Mn = matrix(Rs, T, *multipliers.values())
     eig_M = float(np.max(np.linalg.eigvalsh((Mn + Mn.T) / 2)))
     eig_R = float(np.min(np.linalg.eigvalsh(Rs)))
     scale = max(1.0, float(np.linalg.norm(Mn, 2)))
-    ok = t > LMI_MARGIN and eig_M < -LMI_RECHECK_RTOL * scale and eig_R > LMI_RECHECK_RTOL and min(b1, b2) > 0
+    ok = (t > LMI_MARGIN and eig_M < -LMI_RECHECK_RTOL * scale and eig_R > LMI_RECHECK_RTOL
+          and min(multipliers.values()) > 0)
     Z2 = np.linalg.solve(Rs, T) if eig_R > 0 else None
-    return dict(status=status, feasible=bool(ok), margin=t, R=Rs, T=T, beta1=b1, beta2=b2, Z2=Z2, max_eig_M=eig_M,
+    return dict(status=status, feasible=bool(ok), margin=t, R=Rs, T=T, **multipliers, Z2=Z2, max_eig_M=eig_M,
                 min_eig_R=eig_R)
+
+
+def lmi_decision(sol: dict, label: str, text: str, multipliers, extra=(), *, depth: bool = True) -> Condition:
+    """A solved LMI of Condition C as a Condition (role LMI, deciding form).
+
+    The detail gives the solver's status and margin and the re-checked eigenvalues and
+    multipliers (and ``extra``).  The margin is t / ``LMI_MARGIN`` when feasible; when not, with
+    ``depth`` it is the scale-free :func:`infeasibility_depth` / ``LMI_MARGIN`` (reliable when
+    ≥ ``LMI_RELIABLE_FACTOR``), without it t / ``LMI_MARGIN`` (reliable when its magnitude is).
+
+    Parameters
+    ----------
+    sol : dict
+        From :func:`solve_lmi` or ``lipschitz_discrete.solve_stein_lmi``.
+    label, text : str
+        The Condition's label and statement.
+    multipliers : sequence of str
+        The keys of the β in ``sol``.
+    extra : sequence of (str, str), optional
+        (name, key of ``sol``) of further re-checked numbers.
+    depth : bool, optional
+
+    Returns
+    -------
+    Condition
+    """
+    if sol.get("vacuous"):
+        detail = "vacuous: p - r~ = 0, so there is no e_1 and no N22 for the LMI to constrain"
+    elif sol.get("margin") is None:
+        detail = f"solver status {sol['status']}: no solution"
+    else:
+        shown = [("max eig M", "max_eig_M"), ("min eig R", "min_eig_R")] + [(b, b) for b in multipliers] + list(extra)
+        detail = (f"solver status {sol['status']}, margin t = {fmt_num(sol['margin'], 3)}; re-checked: "
+                  + ", ".join(f"{name} = {fmt_num(sol[key], 3)}" for name, key in shown))
+    if not depth:
+        margin = None if sol.get("margin") is None else sol["margin"] / LMI_MARGIN
+        reliable = margin is not None and abs(margin) >= LMI_RELIABLE_FACTOR
+    elif sol["feasible"]:  # margin t against the threshold LMI_MARGIN
+        margin = sol["margin"] / LMI_MARGIN
+        reliable = margin >= LMI_RELIABLE_FACTOR
+    else:  # the scale-free depth of infeasibility against the same threshold
+        d = sol.get("depth")
+        margin = None if d is None else d / LMI_MARGIN
+        detail += "; infeasibility depth " + ("unknown (solver)" if d is None else fmt_num(d, 3))
+        reliable = margin is not None and margin >= LMI_RELIABLE_FACTOR
+    return Condition(label, text, bool(sol["feasible"]), None, None, margin, detail, None, Role.LMI, Form.DECIDING,
+                     reliable)
 
 
 def lmi_condition(sol: dict, gamma: float) -> Condition:
@@ -353,23 +508,8 @@ def lmi_condition(sol: dict, gamma: float) -> Condition:
     -------
     Condition
     """
-    if sol.get("vacuous"):
-        detail = "vacuous: p - r~ = 0, so there is no e_1 and no N22 for the LMI to constrain"
-    elif sol.get("margin") is None:
-        detail = f"solver status {sol['status']}: no solution"
-    else:
-        detail = (f"solver status {sol['status']}, margin t = {fmt_num(sol['margin'], 3)}; re-checked: "
-                  f"max eig M = {fmt_num(sol['max_eig_M'], 3)}, min eig R = {fmt_num(sol['min_eig_R'], 3)}, "
-                  f"beta1 = {fmt_num(sol['beta1'], 3)}, beta2 = {fmt_num(sol['beta2'], 3)}")
-    if sol["feasible"]:  # margin t against the threshold LMI_MARGIN
-        margin = sol["margin"] / LMI_MARGIN
-    else:  # the scale-free depth of infeasibility against the same threshold
-        depth = sol.get("depth")
-        margin = None if depth is None else depth / LMI_MARGIN
-        detail += "; infeasibility depth " + ("unknown (solver)" if depth is None else fmt_num(depth, 3))
-    reliable = margin is not None and margin >= LMI_RELIABLE_FACTOR
-    return Condition(LMI_LABEL, f"LMI of Condition C for the Lipschitz constant gamma = {fmt_num(gamma)}",
-                     bool(sol["feasible"]), None, None, margin, detail, None, Role.LMI, Form.DECIDING, reliable)
+    return lmi_decision(sol, LMI_LABEL, f"LMI of Condition C for the Lipschitz constant gamma = {fmt_num(gamma)}",
+                        ("beta1", "beta2"))
 
 
 def solve_lmi_for_gamma(F22, G2, P1, P2, gamma) -> dict:
@@ -536,8 +676,7 @@ class LipschitzSpec(UnknownInputSpec):
         return lmi_conditions(system, rtol)
 
     def stabilisation_extras(self, system, sk, factor, part, **options):
-        Omega = np.vstack([system.C, np.zeros_like(system.C)])  # [E K] Ω = E C
-        b = lmi_blocks(sk, factor, part, Omega)
+        b = lmi_blocks(sk, factor, part, omega(system))
         return dict(P1=b["P1"], P2=b["P2"])
 
 
@@ -622,7 +761,7 @@ def lmi_conditions(system: LipschitzSystem, rtol=None) -> list[Condition]:
     -------
     list of Condition
     """
-    b, rt = _blocks(system, rtol)
+    b, rt = lmi_data(system, rtol)
     ok, why = printed_lmi_conforms(system.p - rt, system.r)
     printed = Condition("(5.20) as printed", "LMI of Condition C as printed", False, None, None, None,
                         ("not conformable: " if not ok else "") + why, None, Role.LMI, Form.PRINTED)
@@ -630,15 +769,34 @@ def lmi_conditions(system: LipschitzSystem, rtol=None) -> list[Condition]:
     return [printed, lmi_condition(sol, system.gamma)]
 
 
-def _blocks(system: LipschitzSystem, rtol=None) -> tuple[dict, int]:
-    """F22, G2, P1, P2 of the system (as the design computes them) and r̃."""
-    from .. import linalg
-    from .partition import partition_L
+def lmi_data(system: LipschitzSystem, rtol=None) -> tuple[dict, int]:
+    """The blocks of :func:`lmi_blocks` of the system, as the design computes them, and r̃.
 
-    part = partition_L(system.L, system.C, rtol, SPEC.sliding)
-    sk = core.float_skeleton(SPEC.skeleton(system, part.Q @ system.L, FloatOps(rtol)))
-    factor = linalg.svd_factor(sk.Sigma, rtol, SPEC.sigma_scale(system, sk))
-    return lmi_blocks(sk, factor, part, np.vstack([system.C, np.zeros_like(system.C)])), part.r_tilde
+    Parameters
+    ----------
+    system : LipschitzSystem
+    rtol : float, optional
+
+    Returns
+    -------
+    (dict, int)
+    """
+    part, sk, factor = core.prepare(SPEC, system, rtol)
+    return lmi_blocks(sk, factor, part, omega(system)), part.r_tilde
+
+
+def omega(system: LipschitzSystem) -> np.ndarray:
+    """Ω = [C; 0] of (5.24), so that [E K] Ω = E C.
+
+    Parameters
+    ----------
+    system : LipschitzSystem
+
+    Returns
+    -------
+    ndarray
+    """
+    return np.vstack([system.C, np.zeros_like(system.C)])
 
 
 def max_feasible_gamma(system: LipschitzSystem, *, hi: float = 1e3, rel: float = 1e-3) -> tuple[float, int]:
@@ -660,7 +818,7 @@ def max_feasible_gamma(system: LipschitzSystem, *, hi: float = 1e3, rel: float =
     (float, int)
         γ* (0 when no γ > 0 is feasible) and the number of LMI solves.
     """
-    b, _ = _blocks(system)
+    b, _ = lmi_data(system)
     feasible = lambda g: solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], g, depth=False,  # noqa: E731
                                    certificate="max-margin")["feasible"]
     lo, solves = 0.0, 0

@@ -31,18 +31,16 @@ def _times(fn, repeat: int) -> list[float]:
 
 
 def _clarabel_share(b, gamma) -> float:
-    """Clarabel's own solve time for the same problem as ``solve_lmi`` builds (cvxpy's stats)."""
-    import cvxpy as cp
+    """Clarabel's own solve time for the maximum-margin problem ``solve_lmi`` builds (the reduced
+    data, ``lipschitz.margin_problem``; cvxpy's stats)."""
+    from functools import partial
 
-    from .lipschitz import lmi_matrix
+    from .lipschitz import lmi_matrix, margin_problem, reduced_blocks, solve_clarabel
 
-    m, k = b["F22"].shape[0], b["G2"].shape[0]
-    R, T = cp.Variable((m, m), symmetric=True), cp.Variable((m, k))
-    b1, b2, t = cp.Variable(nonneg=True), cp.Variable(nonneg=True), cp.Variable()
-    M = lmi_matrix(R, T, b1, b2, b["F22"], b["G2"], b["P1"], b["P2"], gamma)
-    cons = [R << np.eye(m), R >> t * np.eye(m), (M + M.T) / 2 << -t * np.eye(M.shape[0]), b1 >= t, b2 >= t]
-    prob = cp.Problem(cp.Maximize(t), cons)
-    prob.solve(solver=cp.CLARABEL)
+    G2r, P1c, P2c, U = reduced_blocks(b["G2"], b["P1"], b["P2"])
+    matrix = partial(lmi_matrix, F22=b["F22"], G2=G2r, P1=P1c, P2=P2c, gamma=gamma)
+    prob, *_ = margin_problem(matrix, b["F22"].shape[0], U.shape[1], 2)
+    solve_clarabel(prob)
     return float(prob.solver_stats.solve_time or 0.0)
 
 
@@ -73,7 +71,7 @@ def markdown(repeat: int = 10, bisections: int = 3) -> str:
              "|---|---|---|---|---|---|---|---|---|"]
     worst_solve = 0.0
     for fn in ex.FUNCTIONALS:
-        b = ex.design_blocks(ex.robot(fn, ex.GAIN_PUBLISHED))
+        b, _ = lp.lmi_data(ex.robot(fn, ex.GAIN_PUBLISHED))
         for g in (ex.GAIN_SMALL, 0.97, ex.GAIN_PUBLISHED):
             holder = {}
             ts = _times(lambda: holder.update(sol=lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], g)), repeat)
@@ -128,7 +126,7 @@ def certificate_scale() -> list[str]:
         pl = bench._planted("lipschitz", rng, n)
         if n not in SCALE_SIZES:
             continue
-        b, _ = lp._blocks(pl.system)
+        b, _ = lp.lmi_data(pl.system)
         for how in ("least-norm", "max-margin"):
             t0 = time.perf_counter()
             sol = lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], pl.system.gamma, certificate=how)

@@ -37,13 +37,14 @@ its Gram matrix (``lipschitz.compressed``), so the solver's matrix does not grow
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
-from ..conditions import Condition, Form, Role
+from ..conditions import Condition
 from ..errors import NotCertified, NumericallyUnreliable
 from ..formatting import fmt_num
-from ..tolerances import LMI_MARGIN, LMI_RECHECK_RTOL, LMI_RELIABLE_FACTOR
-from .lipschitz import compressed, reduced_blocks
+from .lipschitz import compressed, lmi_decision, margin_problem, recheck, reduced_blocks, solve_clarabel
 from .stabilisation import Stabilisation, StabilisationContext
 
 __all__ = ["STEIN_LABEL", "stein_lmi_matrix", "solve_stein_lmi", "stein_condition", "stein_conditions", "SteinLMI",
@@ -108,39 +109,22 @@ def solve_stein_lmi(F22, G2, P1, P2, gamma) -> dict:
         Z2 = R⁻¹ T, max_eig_M, min_eig_R (re-checked on the full matrix), n22_radius
         (spectral radius of F22 − Z2 G2).
     """
-    import cvxpy as cp
-
     m, k = F22.shape[0], G2.shape[0]
     if m == 0:
         return dict(status="vacuous (p - r~ = 0: no e_1)", feasible=True, margin=float("inf"), vacuous=True,
                     R=np.zeros((0, 0)), T=np.zeros((0, k)), beta=1.0, Z2=np.zeros((0, k)), max_eig_M=None,
                     min_eig_R=None, n22_radius=0.0)
     G2r, P1c, P2c, U = _reduced(G2, P1, P2)
-    R, Tr = cp.Variable((m, m), symmetric=True), cp.Variable((m, U.shape[1]))
-    beta, t = cp.Variable(nonneg=True), cp.Variable()
-    M = stein_lmi_matrix(R, Tr, beta, F22, G2r, P1c, P2c, gamma)
-    cons = [R << np.eye(m), R >> t * np.eye(m), (M + M.T) / 2 << -t * np.eye(M.shape[0]), beta >= t]
-    prob = cp.Problem(cp.Maximize(t), cons)
-    try:
-        prob.solve(solver=cp.CLARABEL)
-    except cp.error.SolverError as exc:
-        return dict(status=f"solver error: {exc}", feasible=False, margin=None)
-    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or t.value is None:
-        return dict(status=prob.status, feasible=False, margin=None)
-    return _recheck(prob.status, float(t.value), R.value, Tr.value @ U.T, float(beta.value), F22, G2, P1, P2, gamma)
-
-
-def _recheck(status, t, R, T, beta, F22, G2, P1, P2, gamma) -> dict:
-    Rs = (R + R.T) / 2
-    Mn = stein_lmi_matrix(Rs, T, beta, F22, G2, P1, P2, gamma)
-    eig_M = float(np.max(np.linalg.eigvalsh((Mn + Mn.T) / 2)))
-    eig_R = float(np.min(np.linalg.eigvalsh(Rs)))
-    scale = max(1.0, float(np.linalg.norm(Mn, 2)))
-    ok = t > LMI_MARGIN and eig_M < -LMI_RECHECK_RTOL * scale and eig_R > LMI_RECHECK_RTOL and beta > 0
-    Z2 = np.linalg.solve(Rs, T) if eig_R > 0 else None
-    radius = float(np.max(np.abs(np.linalg.eigvals(F22 - Z2 @ G2)))) if Z2 is not None else None
-    return dict(status=status, feasible=bool(ok), margin=t, R=Rs, T=T, beta=beta, Z2=Z2, max_eig_M=eig_M,
-                min_eig_R=eig_R, n22_radius=radius)
+    reduced = partial(stein_lmi_matrix, F22=F22, G2=G2r, P1=P1c, P2=P2c, gamma=gamma)
+    prob, R, Tr, (beta,), t = margin_problem(reduced, m, U.shape[1], 1)
+    failure = solve_clarabel(prob, t)
+    if failure is not None:
+        return dict(status=failure, feasible=False, margin=None)
+    full = partial(stein_lmi_matrix, F22=F22, G2=G2, P1=P1, P2=P2, gamma=gamma)
+    sol = recheck(full, prob.status, float(t.value), R.value, Tr.value @ U.T, dict(beta=float(beta.value)))
+    Z2 = sol["Z2"]
+    sol["n22_radius"] = float(np.max(np.abs(np.linalg.eigvals(F22 - Z2 @ G2)))) if Z2 is not None else None
+    return sol
 
 
 def difference_bound(sol: dict, F22, G2, P1, P2, e, f) -> float:
@@ -178,18 +162,8 @@ def stein_condition(sol: dict, gamma: float) -> Condition:
     -------
     Condition
     """
-    if sol.get("vacuous"):
-        detail = "vacuous: p - r~ = 0, so there is no e_1 and no N22 for the LMI to constrain"
-    elif sol.get("margin") is None:
-        detail = f"solver status {sol['status']}: no solution"
-    else:
-        detail = (f"solver status {sol['status']}, margin t = {fmt_num(sol['margin'], 3)}; re-checked: max eig M = "
-                  f"{fmt_num(sol['max_eig_M'], 3)}, min eig R = {fmt_num(sol['min_eig_R'], 3)}, beta = "
-                  f"{fmt_num(sol['beta'], 3)}, spectral radius of N22 = {fmt_num(sol['n22_radius'], 3)}")
-    margin = None if sol.get("margin") is None else sol["margin"] / LMI_MARGIN
-    reliable = margin is not None and abs(margin) >= LMI_RELIABLE_FACTOR
-    return Condition(STEIN_LABEL, f"Stein-form LMI of Condition C (discrete time) for gamma = {fmt_num(gamma)}",
-                     bool(sol["feasible"]), None, None, margin, detail, None, Role.LMI, Form.DECIDING, reliable)
+    return lmi_decision(sol, STEIN_LABEL, f"Stein-form LMI of Condition C (discrete time) for gamma = {fmt_num(gamma)}",
+                        ("beta",), (("spectral radius of N22", "n22_radius"),), depth=False)
 
 
 class SteinLMI:
@@ -246,7 +220,7 @@ class SteinLMI:
 
 def stein_conditions(system, rtol=None) -> list[Condition]:
     """Condition C of a discrete-time Lipschitz system: the Stein-form LMI for its γ, solved
-    on the blocks the design computes (``lipschitz._blocks``); the deciding form (the printed
+    on the blocks the design computes (``lipschitz.lmi_data``); the deciding form (the printed
     (5.20) is continuous-time and not evaluated).
 
     Parameters
@@ -259,7 +233,7 @@ def stein_conditions(system, rtol=None) -> list[Condition]:
     -------
     list of Condition
     """
-    from .lipschitz import _blocks
+    from .lipschitz import lmi_data
 
-    b, _ = _blocks(system, rtol)
+    b, _ = lmi_data(system, rtol)
     return [stein_condition(solve_stein_lmi(b["F22"], b["G2"], b["P1"], b["P2"], system.gamma), system.gamma)]
