@@ -1,4 +1,4 @@
-"""§2.3.5 on substitute data (examples/ch2_comparison.py): integrators against the suite's reference
+"""§2.3.5 on substitute data (examples/ch2_comparison/): integrators against the suite's reference
 integrator and against each other, Filippov sticking, the equal-noise rule, step-size independence
 of the verdicts, the claim logic, the figures."""
 import math
@@ -49,12 +49,12 @@ def test_linear_scheme_equals_the_reference_integrator():
     noise = _noise(200, std=1e-5)
     N = 300
     v = noise[np.arange(N) // cmp.STEPS_PER_SAMPLE]
-    A, Gam, K = cmp._joint_linear(plant, obs)
+    A, Gam, K = cmp.joint_linear(plant, obs)
     x0 = np.array([0.0, 0.0, noise[0], 0.0])
     w = np.zeros((N, 4))
     w[:, 1] = plant.b * cmp.U_STEP
     w[:, 3] = obs.Gu[1] * cmp.U_STEP
-    X, S = cmp.simulate_linear_sign(A, Gam, K, x0, cmp.H, np.repeat(w[:, None, :], 3, axis=1), cmp._c_end(plant, obs, v))
+    X, S = cmp.simulate_linear_sign(A, Gam, K, x0, cmp.H, np.repeat(w[:, None, :], 3, axis=1), cmp.sign_offsets(plant, obs, v))
     Ts = cmp.NOISE_TS
     left = lambda t: noise[np.clip(np.ceil(np.asarray(t) / Ts - 1e-9).astype(int) - 1, 0, None)]  # value on (jTs, (j+1)Ts]
     ref = simulate_sliding(A, Gam, K, x0, N * cmp.H, cmp.H, w=lambda t: w[0], w_many=lambda ts: np.tile(w[0], (len(ts), 1)),
@@ -86,7 +86,7 @@ def test_friction_below_breakaway_sticks_in_both_integrators(u):
     """|u| < F_c from rest: the Filippov solution stays at rest (σ interior, ω ≡ 0)."""
     plant = cmp.PLANTS["friction"]
     N = 400
-    A, Gam, K = cmp._joint_linear(plant, cmp.hgo())
+    A, Gam, K = cmp.joint_linear(plant, cmp.hgo())
     w = np.zeros((N, 4))
     w[:, 1], w[:, 3] = plant.b * u, plant.b * u
     X, S = cmp.simulate_linear_sign(A, Gam, K, np.zeros(4), cmp.H, np.repeat(w[:, None, :], 3, axis=1), np.zeros((N, 1)))
@@ -164,11 +164,9 @@ def test_every_claim_has_a_verdict_and_is_labelled_as_substitute(result, verdict
                 and verdicts[f"{cmp.CHAPTER}.ol_friction_much_more_robust"].verdict == claims.REPRODUCED)
 
 
-def test_verdicts_do_not_depend_on_the_step(result, verdicts, monkeypatch):
+def test_verdicts_do_not_depend_on_the_step(result, verdicts):
     """Half the integration step (four steps per noise sample): every verdict stays the same."""
-    monkeypatch.setattr(cmp, "STEPS_PER_SAMPLE", 4)
-    monkeypatch.setattr(cmp, "H", cmp.NOISE_TS / 4)
-    fine = {v.id: v for v in claims.evaluate(cmp.CHAPTER, cmp.run().recomputed)}
+    fine = {v.id: v for v in claims.evaluate(cmp.CHAPTER, cmp.run(steps=4).recomputed)}
     changed = {k: (verdicts[k].recomputed, fine[k].recomputed) for k in fine if fine[k].verdict != verdicts[k].verdict}
     assert not changed
 
@@ -186,18 +184,18 @@ def _metrics(hgo, smo, neso, leso=None):
 def test_claim_logic_follows_the_thresholds():
     tune = dict(target=1.0, pos_rms={o: 1.0 for o in cmp.OBSERVERS}, vel_rms={o: 1.0 for o in cmp.OBSERVERS})
     P = cmp.CHAPTER + "."
-    much = cmp._open_claims(_metrics((3, 3), (1, 1), (1, 1)), tune)
+    much = cmp.open_claims(_metrics((3, 3), (1, 1), (1, 1)), tune)
     assert much[P + "ol_friction_much_more_robust"].value and much[P + "concl_much_better"].value
     assert not much[P + "concl_slightly_stronger"].value
-    slight = cmp._open_claims(_metrics((1.5, 1.5), (1, 1), (1, 1)), tune)
+    slight = cmp.open_claims(_metrics((1.5, 1.5), (1, 1), (1, 1)), tune)
     assert slight[P + "concl_slightly_stronger"].value and not slight[P + "ol_friction_much_more_robust"].value
     # "very closely followed": SMO within 25 % of the best (NESO), both states
-    close = cmp._open_claims(_metrics((2, 2), (1.2, 1.2), (1, 1)), tune)
-    far = cmp._open_claims(_metrics((2, 2), (1.3, 1.2), (1, 1)), tune)
+    close = cmp.open_claims(_metrics((2, 2), (1.2, 1.2), (1, 1)), tune)
+    far = cmp.open_claims(_metrics((2, 2), (1.3, 1.2), (1, 1)), tune)
     assert close[P + "ol_inertia_neso_best"].value and not far[P + "ol_inertia_neso_best"].value
     cm = {(c, o): dict(rms=r) for c, (s, n) in {"nominal": (1, 1.4), "friction": (1.6, 1), "sinusoid": (1.4, 1)}.items()
           for o, r in (("SMO", s), ("NESO", n))}
-    cl = cmp._closed_claims(cm)
+    cl = cmp.closed_claims(cm)
     assert cl[P + "cl_nominal_similar"].value and cl[P + "cl_friction_neso_robust"].value
     assert not cl[P + "cl_disturbance_neso_robust"].value
 

@@ -1,5 +1,5 @@
 """Figure 2.10: nominal responses of the SMO- and NESO-based control systems (§2.3.5, after [48],
-configuration of Fig. 2.9), regenerated on substitute data (see ``examples/ch2_comparison.py``).
+configuration of Fig. 2.9), regenerated on substitute data (see ``examples/ch2_comparison/``).
 
 Also the shared drawing of the closed-loop Figures 2.10–2.12 (:func:`draw_closed_loop`).
 """

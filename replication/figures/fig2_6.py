@@ -1,5 +1,5 @@
 """Figure 2.6: position and velocity estimation errors of the HGO, SMO and NESO, nominal plant
-(§2.3.5, after [48]), regenerated on substitute data (see ``examples/ch2_comparison.py``).
+(§2.3.5, after [48]), regenerated on substitute data (see ``examples/ch2_comparison/``).
 
 Also the shared drawing of the open-loop Figures 2.6–2.8 (:func:`draw_open_loop`).
 """
