@@ -29,6 +29,7 @@ from .. import linalg
 from ..conditions import Condition, Form, Role
 from ..errors import InvalidSystem, ObserverDoesNotExist
 from ..formatting import fmt_modes
+from ..simulate.first_order_hold import simulate_foh
 from ..tolerances import NEAR_AXIS_RTOL, POLE_RTOL, RELIABLE_MARGIN
 
 __all__ = ["LuenbergerObserver", "check_lti", "observability_matrix", "observability", "conditions", "design",
@@ -406,21 +407,12 @@ class ObservedRun:
         return self.x - self.xhat
 
 
-def _foh_step(Acl, Bcl, h):
-    """Φ, Γa, Γb of x_{k+1} = Φ x_k + Γa u_k + Γb (u_{k+1} − u_k) for u linear on the
-    step (Van Loan: exponential of [[A, B, 0], [0, 0, I/h], [0, 0, 0]] h)."""
-    n, m = Bcl.shape
-    M = np.zeros((n + 2 * m, n + 2 * m))
-    M[:n, :n], M[:n, n:n + m], M[n:n + m, n + m:] = Acl * h, Bcl * h, np.eye(m)
-    E = scipy.linalg.expm(M)
-    return E[:n, :n], E[:n, n:n + m], E[:n, n + m:]
-
-
 def simulate(obs: LuenbergerObserver, x0, xhat0, t, u=None, plant=None) -> ObservedRun:
     """Plant ẋ = A x + B u, y = C x and observer x̂' = A x̂ + B u + K (y − C x̂), jointly.
 
     The input is linear between the samples (first-order hold, the convention of
-    ``control.forced_response``), so the propagation is exact up to rounding.
+    ``control.forced_response``), so the propagation is exact up to rounding
+    (:func:`replication.simulate.first_order_hold.simulate_foh`).
 
     Parameters
     ----------
@@ -444,22 +436,10 @@ def simulate(obs: LuenbergerObserver, x0, xhat0, t, u=None, plant=None) -> Obser
         Non-increasing times or inputs of the wrong shape.
     """
     Ap, Bp, Cp = (obs.A, obs.B, obs.C) if plant is None else check_lti(*plant)
-    n, m = obs.A.shape[0], obs.B.shape[1]
+    n = obs.A.shape[0]
     t = np.asarray(t, dtype=float).reshape(-1)
-    if t.size < 2 or np.any(np.diff(t) <= 0):
-        raise InvalidSystem("simulate: t must be increasing with at least two samples")
-    U = np.zeros((t.size, m)) if u is None else np.asarray(u, dtype=float).reshape(t.size, m)
     Acl = np.block([[Ap, np.zeros((Ap.shape[0], n))], [obs.K @ Cp, obs.F]])
     Bcl = np.vstack([Bp, obs.B])
-    X = np.empty((t.size, Acl.shape[0]))
-    X[0] = np.concatenate([np.asarray(x0, dtype=float), np.asarray(xhat0, dtype=float)])
-    cache = {}
-    for k in range(t.size - 1):
-        h = t[k + 1] - t[k]
-        key = round(h, 12)
-        if key not in cache:
-            cache[key] = _foh_step(Acl, Bcl, h)
-        Phi, Ga, Gb = cache[key]
-        X[k + 1] = Phi @ X[k] + Ga @ U[k] + Gb @ (U[k + 1] - U[k])
+    X = simulate_foh(Acl, Bcl, np.concatenate([np.asarray(x0, dtype=float), np.asarray(xhat0, dtype=float)]), t, u)
     x, xhat = X[:, :Ap.shape[0]], X[:, Ap.shape[0]:]
     return ObservedRun(t, x, xhat, x @ Cp.T)

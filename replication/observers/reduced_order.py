@@ -33,7 +33,8 @@ from ..conditions import Condition, Form, Role
 from ..errors import InvalidSystem, ObserverDoesNotExist
 from ..formatting import fmt_modes
 from ..tolerances import RELIABLE_MARGIN
-from .luenberger import _foh_step, _spectrum_distance, _verify_hurwitz_and_poles, check_lti, detectability_condition
+from ..simulate.first_order_hold import simulate_foh
+from .luenberger import _spectrum_distance, _verify_hurwitz_and_poles, check_lti, detectability_condition
 
 __all__ = ["Partition", "ReducedOrderObserver", "complement_rows", "partition", "conditions", "design", "simulate",
            "ReducedRun"]
@@ -320,22 +321,10 @@ def simulate(obs: ReducedOrderObserver, A, B, x0, z0, t, u=None) -> ReducedRun:
     A, B, _ = check_lti(A, B, P.T[:P.m])
     n, k, q = A.shape[0], obs.F.shape[0], B.shape[1]
     t = np.asarray(t, dtype=float).reshape(-1)
-    if t.size < 2 or np.any(np.diff(t) <= 0):
-        raise InvalidSystem("simulate: t must be increasing with at least two samples")
-    U = np.zeros((t.size, q)) if u is None else np.asarray(u, dtype=float).reshape(t.size, q)
     Cm = P.T[:P.m]  # y = C x
     Acl = np.block([[A, np.zeros((n, k))], [obs.G @ Cm, obs.F]])
     Bcl = np.vstack([B, obs.H if q else np.zeros((k, 0))])
-    X = np.empty((t.size, n + k))
-    X[0] = np.concatenate([np.asarray(x0, dtype=float), np.asarray(z0, dtype=float)])
-    cache = {}
-    for i in range(t.size - 1):
-        h = t[i + 1] - t[i]
-        key = round(h, 12)
-        if key not in cache:
-            cache[key] = _foh_step(Acl, Bcl, h)
-        Phi, Ga, Gb = cache[key]
-        X[i + 1] = Phi @ X[i] + Ga @ U[i] + Gb @ (U[i + 1] - U[i])
+    X = simulate_foh(Acl, Bcl, np.concatenate([np.asarray(x0, dtype=float), np.asarray(z0, dtype=float)]), t, u)
     x, z = X[:, :n], X[:, n:]
     y = x @ Cm.T
     xhat = np.atleast_2d(obs.estimate(z, y)).reshape(t.size, n)

@@ -200,10 +200,10 @@ def _rk4_step(field, x, h, stage_args, sig):
     hh, h6 = 0.5 * h, h / 6.0
     p_start, p_mid, p_end = stage_args
     k1 = field(x, p_start, sig)
-    k2 = field(tuple(xi + hh * ki for xi, ki in zip(x, k1)), p_mid, sig)
-    k3 = field(tuple(xi + hh * ki for xi, ki in zip(x, k2)), p_mid, sig)
-    k4 = field(tuple(xi + h * ki for xi, ki in zip(x, k3)), p_end, sig)
-    return tuple(xi + h6 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4))
+    k2 = field([xi + hh * ki for xi, ki in zip(x, k1)], p_mid, sig)
+    k3 = field([xi + hh * ki for xi, ki in zip(x, k2)], p_mid, sig)
+    k4 = field([xi + h * ki for xi, ki in zip(x, k3)], p_end, sig)
+    return [xi + h6 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4)]
 
 
 def simulate_rk4_sign(field, x0, stage_args, h: float, *, sign_index: int | None = None,
@@ -218,7 +218,7 @@ def simulate_rk4_sign(field, x0, stage_args, h: float, *, sign_index: int | None
     Parameters
     ----------
     field : callable
-        ``field(x, p, sigma)`` -> tuple, x a tuple of floats.
+        ``field(x, p, sigma)`` -> sequence of floats (x' at x, a sequence of floats).
     x0 : sequence of float
     stage_args : sequence
         One entry per step: (p at the start, middle, end (left limit) of the step).

@@ -47,7 +47,7 @@ from .report import figures, findings, gains_text
 from .runs import (closed_loop_run, joint_linear, open_loop_run, open_loop_run_at_rest, sign_offsets, simulate_neso,
                    step_of)
 from .signals import disturbance, noise_record, trapezoid
-from .tuning import noise_only_rms, tune_equal_noise, tuning
+from .tuning import equal_noise_rule, noise_only_rms, tune_equal_noise
 
 __all__ = ["run", "CHAPTER", "ASSUMPTIONS", "Plant", "PLANTS", "NOMINAL", "noise_record", "trapezoid", "disturbance",
            "hgo", "leso", "smo", "neso_gains", "fal", "simulate_linear_sign", "simulate_neso", "open_loop_run",
@@ -71,7 +71,7 @@ def run(*, steps: int = STEPS_PER_SAMPLE) -> ChapterResult:
         chapter ``"ch2_comparison"``; ``data`` holds what Figs 2.6–2.8 and 2.10–2.12 draw.
     """
     noise = noise_record(int(round(max(T_OPEN, T_CLOSED) / NOISE_TS)))
-    tune = tuning(noise, steps=steps)
+    tune = equal_noise_rule(noise, steps=steps)
     bw = tune["bandwidth"]
     runs = {c: {o: open_loop_run(o, bw[o], PLANTS[c], noise, steps=steps) for o in OBSERVERS} for c in OPEN_CONDITIONS}
     quiet = {o: open_loop_run_at_rest(o, bw[o], noise, steps=steps) for o in OBSERVERS}

@@ -50,7 +50,7 @@ def open_claims(m: dict, tune: dict) -> dict:
     m : dict
         :func:`~.metrics.open_metrics` result.
     tune : dict
-        :func:`~.tuning.tuning` result.
+        :func:`~.tuning.equal_noise_rule` result.
 
     Returns
     -------

@@ -59,7 +59,7 @@ def open_metrics(runs: dict, quiet: dict, clean: dict, tune: dict) -> dict:
     clean : dict
         observer -> noise-free nominal run.
     tune : dict
-        :func:`~.tuning.tuning` result (its ``target`` is the settling band).
+        :func:`~.tuning.equal_noise_rule` result (its ``target`` is the settling band).
 
     Returns
     -------

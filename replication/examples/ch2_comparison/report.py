@@ -58,7 +58,7 @@ def gains_text(tune: dict) -> str:
     Parameters
     ----------
     tune : dict
-        :func:`~.tuning.tuning` result.
+        :func:`~.tuning.equal_noise_rule` result.
 
     Returns
     -------
@@ -95,7 +95,7 @@ def findings(tune, m, cm, fal_active) -> list[str]:
     Parameters
     ----------
     tune, m, cm, fal_active : dict
-        :func:`~.tuning.tuning`, :func:`~.metrics.open_metrics`, :func:`~.metrics.closed_metrics` and
+        :func:`~.tuning.equal_noise_rule`, :func:`~.metrics.open_metrics`, :func:`~.metrics.closed_metrics` and
         :func:`~.metrics.neso_fal_activity` results.
 
     Returns

@@ -120,10 +120,10 @@ def simulate_neso(plant: Plant, omega: float, v_step, *, u=None, ref=None, dist=
             f2, f3 = math.copysign(ae ** al2, e), math.copysign(ae ** al3, e)
         return (om, -a * om + b * (uu + dd) - b * fc * sig, z2 - b1 * e, z3 - b2 * f2 + b0 * uu, -b3 * f3)
 
-    no_ref = ((0.0, 0.0, 0.0),) * 3
-    ref_l = np.asarray(ref, dtype=float).tolist() if closed else [no_ref] * N
-    stage_args = [tuple((rs[j], ds[j], v) for j in range(3))
-                  for rs, ds, v in zip(ref_l, dist.tolist(), (float(c) for c in v_step))]
+    ref = np.asarray(ref, dtype=float) if closed else np.zeros((N, 3, 3))
+    v = [float(c) for c in v_step]
+    # p = (r, d, v) at the start, middle and end of each step
+    stage_args = list(zip(*(zip(ref[:, j].tolist(), dist[:, j].tolist(), v) for j in range(3))))
     Bf = -b * fc * (-math.expm1(-a * h)) / a
     X, sig = simulate_rk4_sign(field, (0.0,) * 5 if x0 is None else x0, stage_args, h,
                                sign_index=None if fc == 0.0 else 1, sensitivity=Bf)

@@ -10,7 +10,7 @@ from .data import NOISE_WINDOW, NOMINAL, OBSERVERS, OMEGA_HGO, STEPS_PER_SAMPLE,
 from .metrics import rms
 from .runs import open_loop_run_at_rest
 
-__all__ = ["noise_only_rms", "tune_equal_noise", "tuning"]
+__all__ = ["noise_only_rms", "tune_equal_noise", "equal_noise_rule"]
 
 
 def noise_only_rms(name: str, bandwidth: float, noise: np.ndarray, *,
@@ -82,7 +82,7 @@ def tune_equal_noise(name: str, target: float, noise: np.ndarray, *,
     raise ValueError(f"{name}: the equal-noise solve did not converge in {TUNE_MAX_ITER} iterations")
 
 
-def tuning(noise: np.ndarray, *, steps: int = STEPS_PER_SAMPLE) -> dict:
+def equal_noise_rule(noise: np.ndarray, *, steps: int = STEPS_PER_SAMPLE) -> dict:
     """The equal-noise rule: HGO at OMEGA_HGO, the others solved to its noise-only velocity RMS.
 
     Parameters
