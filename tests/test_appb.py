@@ -15,7 +15,11 @@ from hypothesis import strategies as st
 
 from replication import claims, linalg
 from replication.claims import ERRATUM, REPRODUCED
-from replication.examples import appb_realisations as appb
+from replication import realisation as rl
+from replication.examples import appb
+from replication.examples.appb import decompositions as dclaims
+from replication.examples.appb import draws, facts as appb_facts, minimality as mclaims, printed, substitution
+from replication.tolerances import SILENT_RTOL, STEER_RTOL
 from replication.observers import luenberger
 
 EXPECTED = {
@@ -77,7 +81,7 @@ def test_the_seeded_sample_covers_every_hypothesis(appb_run):
     """Multi-input and multi-output systems with 0 < r < n, every rank 0..n-1, and both outcomes of (B.13a)."""
     res, _ = appb_run
     facts = res.data["facts"]
-    assert len(facts) == appb.N_SYSTEMS
+    assert len(facts) == draws.N_SYSTEMS
     ranks = {(f.drawn.dims[0], f.rc) for f in facts}
     assert all((n, r) in ranks for n in range(1, 6) for r in range(n)), ranks
     assert sum(1 for f in facts if f.drawn.dims[1] > 1 and 0 < f.rc < f.drawn.dims[0]) >= 20
@@ -109,19 +113,19 @@ def test_b5_by_simulation_not_by_algebra():
 
 def test_b5_and_b6_verdicts_follow_the_printed_formulas(monkeypatch):
     assert _decide("appb.B5", appb.symbolic_claims()["appb.B5"]) == ERRATUM
-    monkeypatch.setattr(appb, "printed_b5", lambda A, B, T: (T.inv() * A * T, T.inv() * B))
-    monkeypatch.setattr(appb, "printed_b6", lambda C, D, T: (C * T, sp.zeros(1, 1)))
+    monkeypatch.setattr(substitution, "printed_b5", lambda A, B, T: (T.inv() * A * T, T.inv() * B))
+    monkeypatch.setattr(substitution, "printed_b6", lambda C, D, T: (C * T, sp.zeros(1, 1)))
     rc = appb.symbolic_claims()
     assert _decide("appb.B5", rc["appb.B5"]) == REPRODUCED and _decide("appb.B6", rc["appb.B6"]) == REPRODUCED
     # a wrong u-coefficient is caught too
-    monkeypatch.setattr(appb, "printed_b5", lambda A, B, T: (T.inv() * A * T, T * B))
+    monkeypatch.setattr(substitution, "printed_b5", lambda A, B, T: (T.inv() * A * T, T * B))
     assert _decide("appb.B5", appb.symbolic_claims()["appb.B5"]) == ERRATUM
 
 
 def test_similar_realisations_verdicts_follow_the_formulas(monkeypatch):
     swapped = lambda A, B, C, D, T, which: (T * A * T.inv(), T.inv() * B, C * T, D) if which == "T1" else \
         (T.inv() * A * T, T * B, C * T.inv(), D)
-    monkeypatch.setattr(appb, "printed_similar", swapped)
+    monkeypatch.setattr(substitution, "printed_similar", swapped)
     rc = appb.symbolic_claims()
     assert rc["appb.similar_T1"].value is False and rc["appb.similar_T2"].value is False
 
@@ -130,38 +134,38 @@ def test_similar_realisations_verdicts_follow_the_formulas(monkeypatch):
 def test_b13_verdict_follows_the_printed_block_pattern(appb_run, monkeypatch):
     res, _ = appb_run
     facts = res.data["facts"]
-    assert _decide("appb.B11_B13", appb._b11_b13_claim(facts)) == ERRATUM
-    monkeypatch.setattr(appb, "B13A_ZERO_BLOCKS", ("upper right",))  # the corrected, lower block-triangular form
-    assert _decide("appb.B11_B13", appb._b11_b13_claim(facts)) == REPRODUCED
+    assert _decide("appb.B11_B13", dclaims._b11_b13_claim(facts)) == ERRATUM
+    monkeypatch.setattr(dclaims, "B13A_ZERO_BLOCKS", ("upper right",))  # the corrected, lower block-triangular form
+    assert _decide("appb.B11_B13", dclaims._b11_b13_claim(facts)) == REPRODUCED
     # only draws whose parts share no eigenvalue: (B.13a) as printed is then always attainable (Roth)
-    monkeypatch.setattr(appb, "B13A_ZERO_BLOCKS", ("upper right", "lower left"))
-    disjoint = [f for f in facts if f.obsv and not appb._common_eigenvalue(f.drawn)]
-    assert len(disjoint) >= 20 and _decide("appb.B11_B13", appb._b11_b13_claim(disjoint)) == REPRODUCED
+    monkeypatch.setattr(dclaims, "B13A_ZERO_BLOCKS", ("upper right", "lower left"))
+    disjoint = [f for f in facts if f.obsv and not dclaims._common_eigenvalue(f.drawn)]
+    assert len(disjoint) >= 20 and _decide("appb.B11_B13", dclaims._b11_b13_claim(disjoint)) == REPRODUCED
 
 
 def test_b10_verdicts_follow_the_construction_and_the_inputs(appb_run, monkeypatch):
     res, _ = appb_run
     facts = res.data["facts"]
     single = [f for f in facts if f.drawn.dims[1] == 1]
-    assert _decide("appb.B10_multi_input", appb._b10_multi_input_claim(facts)) == ERRATUM
+    assert _decide("appb.B10_multi_input", dclaims._b10_multi_input_claim(facts)) == ERRATUM
     # no multi-input draws: nothing is shown, and the claim cannot be reproduced either
-    assert _decide("appb.B10_multi_input", appb._b10_multi_input_claim(single)) not in (REPRODUCED, ERRATUM)
+    assert _decide("appb.B10_multi_input", dclaims._b10_multi_input_claim(single)) not in (REPRODUCED, ERRATUM)
     # the corrected construction (r independent Krylov columns) in place of the printed one
     sample = [f.drawn for f in facts if f.drawn.dims[1] > 1 and 0 < f.rc < f.drawn.dims[0]][:12]
-    monkeypatch.setattr(appb, "b10_printed", lambda R, r: appb.ctrb_pivot_T(R)[0])
+    monkeypatch.setattr(appb_facts, "b10_printed", lambda R, r: rl.ctrb_pivot_T(R)[0])
     refacts = [appb.analyse(d, np.random.default_rng(i)) for i, d in enumerate(sample)]
-    assert _decide("appb.B10_multi_input", appb._b10_multi_input_claim(refacts)) == REPRODUCED
+    assert _decide("appb.B10_multi_input", dclaims._b10_multi_input_claim(refacts)) == REPRODUCED
 
 
 def test_b14_verdict_follows_the_printed_matrix(appb_run, monkeypatch):
     res, _ = appb_run
     sample = [f.drawn for f in res.data["facts"] if f.drawn.dims[2] == 1 and 0 < f.ro < f.drawn.dims[0]][:12]
     facts = [appb.analyse(d, np.random.default_rng(i)) for i, d in enumerate(sample)]
-    assert _decide("appb.B14_structure", appb._b14_structure_claim(facts)) == ERRATUM
-    printed = appb.b14_printed
-    monkeypatch.setattr(appb, "b14_printed", lambda R, r: printed(R, r).convert_to(appb.QQ).inv())
+    assert _decide("appb.B14_structure", dclaims._b14_structure_claim(facts)) == ERRATUM
+    as_printed = printed.b14_printed
+    monkeypatch.setattr(appb_facts, "b14_printed", lambda R, r: as_printed(R, r).convert_to(rl.QQ).inv())
     facts = [appb.analyse(d, np.random.default_rng(i)) for i, d in enumerate(sample)]
-    assert _decide("appb.B14_structure", appb._b14_structure_claim(facts)) == REPRODUCED
+    assert _decide("appb.B14_structure", dclaims._b14_structure_claim(facts)) == REPRODUCED
 
 
 def test_minimality_verdict_follows_the_order(appb_run):
@@ -170,14 +174,14 @@ def test_minimality_verdict_follows_the_order(appb_run):
     import dataclasses
 
     lied = [dataclasses.replace(f, order=f.drawn.dims[0]) for f in res.data["facts"]]
-    assert appb._minimal_iff_claim(lied).value is False
+    assert mclaims._minimal_iff_claim(lied).value is False
 
 
 # ------------------------------------------------------------------ the counterexamples, by hand
 def test_b13_counterexample_is_a_jordan_block(appb_run):
     res, _ = appb_run
     text = res.recomputed["appb.B11_B13"].counterexample
-    bad = appb.smallest([f for f in res.data["facts"] if f.obsv and not f.block_diagonal])
+    bad = appb_facts.smallest([f for f in res.data["facts"] if f.obsv and not f.block_diagonal])
     A = sp.Matrix(bad.drawn.A.tolist())
     assert bad.drawn.dims[0] == 2 and not A.is_diagonalizable() and "not even diagonalisable" in text
     # n = 2, rank O = 1: a block-diagonal form with 1x1 blocks would diagonalise A
@@ -185,7 +189,7 @@ def test_b13_counterexample_is_a_jordan_block(appb_run):
 
 
 def test_observer_counterexample_really_observes():
-    d = appb.TRIVIAL
+    d = draws.TRIVIAL
     obs = luenberger.design(d.A.astype(float), d.C.astype(float), B=d.B.astype(float), poles=[-1.0])
     assert np.allclose(obs.F, [[-1.0]]) and not d.B.any()
 
@@ -194,12 +198,12 @@ def test_gloss_tolerances_are_not_vacuous():
     """An unreachable target is missed by O(1): the steering check can fail."""
     A = np.array([[-1.0, 0.0], [0.0, -2.0]])
     B = np.array([[1.0], [1.0]])
-    assert appb.steer_miss(A, B, np.zeros(2), np.array([1.0, -1.0])) <= appb.STEER_RTOL
+    assert rl.steer_miss(A, B, np.zeros(2), np.array([1.0, -1.0]), mclaims.T1_STEER) <= STEER_RTOL
     A2 = np.array([[-1.0, 0.0], [0.0, -1.0]])  # two equal modes, one input: not controllable
-    assert linalg.rank_decision(appb.gramian(A2, B, 1.0)).rank == 1
+    assert linalg.rank_decision(rl.gramian(A2, B, 1.0)).rank == 1
     # Definition B 2.3: x(0) = e1 spans ker O(C, A) of this double integrator seen through its velocity
     d = appb.Drawn("x", np.array([[0, 1], [0, 0]]), np.array([[0], [1]]), np.array([[0, 1]]))
-    assert appb._silent_output(d) <= appb.SILENT_RTOL
+    assert mclaims.silent_output(d) <= SILENT_RTOL
 
 
 # ------------------------------------------------------------------ hypothesis: the decompositions
@@ -257,7 +261,7 @@ def test_controllable_decomposition(d):
     """(B.7)-(B.10) corrected: T^-1 A T has a zero lower-left block, T^-1 B a zero lower block, the
     leading r x r subsystem is controllable and has the transfer function of (A, B, C)."""
     A, B, C = (sp.Matrix(M.tolist()) for M in (d.A, d.B, d.C))
-    T, r = appb.ctrb_pivot_T(d.realisation())
+    T, r = rl.ctrb_pivot_T(d.realisation())
     T = _sym(T)
     DRAWN["(m, rank C(A, B)) drawn"][(d.dims[1], r)] += 1
     assert r == _ctrb_rank(A, B) and T.det() != 0
@@ -274,7 +278,7 @@ def test_printed_b10_is_square_only_for_one_input(d):
     R = d.realisation()
     n, m, _ = d.dims
     r = _ctrb_rank(*(sp.Matrix(M.tolist()) for M in (d.A, d.B)))
-    T = _sym(appb.b10_printed(R, r))
+    T = _sym(printed.b10_printed(R, r))
     DRAWN["(m, rank C(A, B)) for (B.10)"][(m, r)] += 1
     assert T.shape == (n, r * m + n - r)
     assert (T.shape[0] == T.shape[1]) == (m == 1 or r == 0)
@@ -289,7 +293,7 @@ def test_observable_decomposition(d):
     """(B.11)-(B.14) corrected: T^-1 A T has a zero upper-right block, C T a zero right block, the leading
     subsystem is observable with the same transfer function; for p = 1, (B.14) is T^-1."""
     A, B, C = (sp.Matrix(M.tolist()) for M in (d.A, d.B, d.C))
-    T, r = appb.obsv_pivot_T(d.realisation())
+    T, r = rl.obsv_pivot_T(d.realisation())
     T = _sym(T)
     DRAWN["(p, rank O(C, A)) drawn"][(d.dims[2], r)] += 1
     assert r == _ctrb_rank(A.T, C.T)
@@ -298,7 +302,7 @@ def test_observable_decomposition(d):
     assert _ctrb_rank(Ab[:r, :r].T, Cb[:, :r].T) == r
     assert _same_tf_numeric((Ab[:r, :r], Bb[:r, :], Cb[:, :r]), (A, B, C))
     if d.dims[2] == 1:
-        P = _sym(appb.b14_printed(d.realisation(), r))
+        P = _sym(printed.b14_printed(d.realisation(), r))
         Ap, Cp = P * A * P.inv(), C * P.inv()
         assert Ap[:r, r:].is_zero_matrix and Cp[:, r:].is_zero_matrix
 
@@ -321,7 +325,7 @@ def test_block_diagonal_form_exists_exactly_when_roth_allows(d):
     for n = 2 and rank O = 1, it exists iff A is diagonalisable (an independent criterion)."""
     A, C = sp.Matrix(d.A.tolist()), sp.Matrix(d.C.tolist())
     r = _ctrb_rank(A.T, C.T)
-    T = appb.block_diagonal_T(d.realisation())
+    T = rl.block_diagonal_T(d.realisation())
     DRAWN["(n, rank O, block-diagonal (B.13a) exists)"][(d.dims[0], r, T is not None)] += 1
     if T is not None:
         T = _sym(T)
@@ -353,7 +357,7 @@ def test_b13a_for_two_states_is_diagonalisability(d):
     diagonalisable (and then an eigenvector outside ker O completes the unobservable one)."""
     A, C = sp.Matrix(d.A.tolist()), sp.Matrix(d.C.tolist())
     assert _ctrb_rank(A.T, C.T) == 1
-    T = appb.block_diagonal_T(d.realisation())
+    T = rl.block_diagonal_T(d.realisation())
     DRAWN["n = 2, rank O = 1: (diagonalisable, block-diagonal (B.13a) found)"][(A.is_diagonalizable(), T is not None)] += 1
     assert (T is not None) == A.is_diagonalizable()
 
@@ -364,20 +368,20 @@ def test_minimal_realisation_order_and_transfer_function(d):
     """The reduced realisation has the order of the transfer function (Hankel rank), is controllable and
     observable, and has the same transfer function; for SISO the order is the reduced degree."""
     R = d.realisation()
-    mini, k = appb.minimal_realisation(R)
+    mini, k = rl.minimal_realisation(R)
     Am, Bm, Cm = (_sym(M) for M in mini)
     A, B, C = (sp.Matrix(M.tolist()) for M in (d.A, d.B, d.C))
     n = d.dims[0]
     markov = [C * A ** i * B for i in range(2 * n)]
     H = sp.Matrix.vstack(*[sp.Matrix.hstack(*markov[i:i + n]) for i in range(n)])
     DRAWN["(n, minimal order)"][(n, k)] += 1
-    assert k == H.rank() == appb.hankel_rank(R)
+    assert k == H.rank() == rl.hankel_rank(R)
     assert _ctrb_rank(Am, Bm) == k and _ctrb_rank(Am.T, Cm.T) == k
     assert _same_tf_numeric((Am, Bm, Cm), (A, B, C))
     if d.dims[1] == d.dims[2] == 1:
         s = sp.Symbol("s")
         G = sp.cancel((C * (s * sp.eye(n) - A).inv() * B)[0])
-        assert sp.degree(sp.denom(G), s) == k == appb.siso_degree(R)
+        assert sp.degree(sp.denom(G), s) == k == rl.siso_degree(R)
 
 
 @settings(max_examples=30, deadline=None)
@@ -389,13 +393,13 @@ def test_similarity_keeps_ranks_and_transfer_function(d, entries):
     DRAWN["similarity: (n, rank C, rank O)"][(n, _ctrb_rank(sp.Matrix(d.A.tolist()), sp.Matrix(d.B.tolist())),
                                               _ctrb_rank(sp.Matrix(d.A.tolist()).T, sp.Matrix(d.C.tolist()).T))] += 1
     A, B, C = (sp.Matrix(M.tolist()) for M in (d.A, d.B, d.C))
-    Rs = appb.transform(appb.qq(T), d.realisation())
+    Rs = rl.transform(rl.qq(T), d.realisation())
     As, Bs, Cs = (_sym(M) for M in Rs)
     assert _ctrb_rank(As, Bs) == _ctrb_rank(A, B) and _ctrb_rank(As.T, Cs.T) == _ctrb_rank(A.T, C.T)
-    assert appb.same_tf(Rs, d.realisation()) and _same_tf_numeric((As, Bs, Cs), (A, B, C))
+    assert rl.same_tf(Rs, d.realisation()) and _same_tf_numeric((As, Bs, Cs), (A, B, C))
 
 
 def test_same_tf_detects_a_different_transfer_function():
     d = appb.Drawn("x", np.array([[0, 1], [-2, -3]]), np.array([[0], [1]]), np.array([[1, 0]]))
     e = appb.Drawn("x", np.array([[0, 1], [-2, -3]]), np.array([[0], [1]]), np.array([[1, 1]]))
-    assert appb.same_tf(d.realisation(), d.realisation()) and not appb.same_tf(d.realisation(), e.realisation())
+    assert rl.same_tf(d.realisation(), d.realisation()) and not rl.same_tf(d.realisation(), e.realisation())

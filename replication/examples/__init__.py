@@ -10,7 +10,7 @@ CHAPTERS = {
     "ch5": "replication.examples.ch5_lipschitz",
     "ch6": "replication.examples.ch6_seventh_order",
     "ch7": "replication.examples.ch7_conclusions",
-    "appb": "replication.examples.appb_realisations",
+    "appb": "replication.examples.appb",
     "appc": "replication.examples.appc_chattering",
     "beyond": "replication.examples.beyond_future_work",
 }
