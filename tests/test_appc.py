@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 
 from replication import claims
 from replication.claims import DIFFERS, ERRATUM, REPRODUCED
-from replication.examples import appc_chattering as appc
+from replication.examples import appc
 
 EXPECTED = {
     "appc.plant_unstable": ERRATUM, "appc.d_bound": REPRODUCED, "appc.xd_plus": REPRODUCED,

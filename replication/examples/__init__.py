@@ -11,7 +11,7 @@ CHAPTERS = {
     "ch6": "replication.examples.ch6_seventh_order",
     "ch7": "replication.examples.ch7_conclusions",
     "appb": "replication.examples.appb",
-    "appc": "replication.examples.appc_chattering",
+    "appc": "replication.examples.appc",
     "beyond": "replication.examples.beyond_future_work",
 }
 

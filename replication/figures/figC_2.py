@@ -12,7 +12,7 @@ def make(result, out_root, name: str) -> None:
     Parameters
     ----------
     result : ChapterResult
-        From :func:`replication.examples.appc_chattering.run` (draws ``result.data`` only).
+        From :func:`replication.examples.appc.run` (draws ``result.data`` only).
     out_root : path-like
         Figures go to ``<out_root>/figures/{pdf,svg}/<name>``.
     name : str
