@@ -119,6 +119,7 @@ UNDOCUMENTED: frozenset[str] = frozenset({
     "replication.examples.ch4_drive.until", "replication.examples.ch4_drive.viability_study",
     "replication.examples.ch4_theorems.model_claims", "replication.examples.ch4_theorems.special_case_claims",
     "replication.examples.ch4_theorems.theorem_campaign", "replication.examples.ch4_theorems.theorem_claims",
+    "replication.examples.ch5_lipschitz.condition3_residual", "replication.examples.ch5_lipschitz.without_switching",
     "replication.examples.ch6_seventh_order.corollary_campaign",
     "replication.examples.ch6_seventh_order.corollary_claims", "replication.examples.ch6_seventh_order.d_unknown",
     "replication.examples.ch6_seventh_order.design_claims", "replication.examples.ch6_seventh_order.findings",

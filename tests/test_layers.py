@@ -12,7 +12,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 #: the leaf modules of replication/ that every area may use: data, numbers, errors, validation
 BASE = {"tolerances", "errors", "lazy", "formatting", "linalg", "systems", "domain", "conditions", "direct",
-        "planted", "random_systems", "inputs", "outputs", "interop"}
+        "planted", "random_systems", "inputs", "outputs", "interop", "realisation"}
 #: area -> the other areas it may import (itself always)
 ALLOWED = {
     "symbolic": set(),
