@@ -37,19 +37,41 @@ ASSUMPTIONS = [
 
 
 def example_system() -> LinearSystem:
-    """The hand-derived example of the module docstring."""
+    """The hand-derived example of the module docstring.
+
+    Returns
+    -------
+    LinearSystem
+    """
     return LinearSystem.from_matrices(**EXAMPLE)
 
 
 def hand_family_residual(d) -> float:
     """Distance of a design from the hand-derived family: e2 = −(1 + N), J1 = (2 + N) e1 − e2,
-    J2 = −e1 + (3 + N) e2 (module docstring)."""
+    J2 = −e1 + (3 + N) e2 (module docstring).
+
+    Parameters
+    ----------
+    d : ObserverDesign
+        A design of :func:`example_system` (p = 1).
+
+    Returns
+    -------
+    float
+        The largest deviation from the family's three equations.
+    """
     N, (e1, e2), (j1, j2) = d.N[0, 0], d.E[0], d.J[0]
     return float(max(abs(e2 + 1 + N), abs(j1 - ((2 + N) * e1 - e2)), abs(j2 - (-e1 + (3 + N) * e2))))
 
 
 def example_claims() -> dict[str, Recomputed]:
-    """ch2.darouach_example: the design at N = −3 lies in the hand-derived family and verifies."""
+    """ch2.darouach_example: the design at N = −3 lies in the hand-derived family and verifies.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     s = example_system()
     d = darouach.design(s, poles=[POLE])
     fam = hand_family_residual(d)
@@ -107,7 +129,12 @@ def lemma_claims(camp: dict) -> dict[str, Recomputed]:
 
 
 def closed_loop_claim() -> Recomputed:
-    """(2.31): with u = ẑ the closed loop [x; e] has the eigenvalues of A + B L and of N."""
+    """(2.31): with u = ẑ the closed loop [x; e] has the eigenvalues of A + B L and of N.
+
+    Returns
+    -------
+    Recomputed
+    """
     s = example_system()
     d = darouach.design(s, poles=[POLE])
     A, B, C, L = s.A, s.B, s.C, s.L

@@ -34,14 +34,35 @@ POLE, GAMMA1 = -0.15, 1e-4
 
 
 def printed(name: str) -> np.ndarray:
-    """The printed value of ``ch4.<name>`` (transcribed once, in ch4.toml)."""
+    """The printed value of ``ch4.<name>`` (transcribed once, in ch4.toml).
+
+    Parameters
+    ----------
+    name : str
+        The claim's name within Chapter 4 (``A``, ``N``, ``F22``, …).
+
+    Returns
+    -------
+    ndarray
+    """
     return printed_matrix(CH, f"{CH}.{name}")
 
 
 def half_units(name: str) -> np.ndarray:
     """Half a unit of the last printed digit of each entry of ``ch4.<name>`` — the rounding a
     printed entry can carry.  Entries printed as integers (0, 1) are structural and exact,
-    and so are the entries n_d = n_q = 0.0001 of D, which §4.4.4 gives exactly."""
+    and so are the entries n_d = n_q = 0.0001 of D, which §4.4.4 gives exactly.
+
+    Parameters
+    ----------
+    name : str
+        The claim's name within Chapter 4 (``A``, ``N``, ``F22``, …).
+
+    Returns
+    -------
+    ndarray
+        The half-units, of the printed value's shape (0 where exact).
+    """
     claim = next(c for c in load(CH) if c.id == f"{CH}.{name}")
     text = claim.printed if claim.printed.strip().startswith("[") else f"[{claim.printed}]"
     _, h, integer, _ = parse_matrix(text)
@@ -52,19 +73,45 @@ def half_units(name: str) -> np.ndarray:
 
 
 def system() -> UnknownInputSystem:
-    """(4.57a), (4.58) with the matrices as printed in §4.4.4."""
+    """(4.57a), (4.58) with the matrices as printed in §4.4.4.
+
+    Returns
+    -------
+    UnknownInputSystem
+    """
     return UnknownInputSystem.from_matrices(*(printed(k) for k in ("A", "B", "C", "D", "L")))
 
 
 def design(sys_: UnknownInputSystem):
-    """The Design Algorithm with the thesis' choices (pole −0.15, Z1 = 0, Γ1 = 0.0001)."""
+    """The Design Algorithm with the thesis' choices (pole −0.15, Z1 = 0, Γ1 = 0.0001).
+
+    Parameters
+    ----------
+    sys_ : UnknownInputSystem
+        The system (4.57a), (4.58) (:func:`system`).
+
+    Returns
+    -------
+    ObserverDesign
+    """
     return unknown_input.design(sys_, poles=[POLE], sliding_gain=GAMMA1)
 
 
 # --------------------------------------------------------------- attainability
 def theorem1_system(sys_: UnknownInputSystem):
     """Theorem 1's linear equations for the printed system with P and H as unknowns too:
-    N L + E C A + K C = L A (4.17), E C D = L D (4.19), E C + P = L (4.24), E C B + H = L B (4.25)."""
+    N L + E C A + K C = L A (4.17), E C D = L D (4.19), E C + P = L (4.24), E C B + H = L B (4.25).
+
+    Parameters
+    ----------
+    sys_ : UnknownInputSystem
+        The system (4.57a), (4.58) (:func:`system`).
+
+    Returns
+    -------
+    (list, dict)
+        The equations and the unknowns' shapes, as :func:`replication.direct.solve_direct` takes them.
+    """
     eqs, shapes = direct.unknown_input_equations(sys_)
     p = sys_.p
     shapes = {**shapes, "P": (p, sys_.n), "H": (p, sys_.B.shape[1])}
@@ -75,7 +122,20 @@ def theorem1_system(sys_: UnknownInputSystem):
 
 def attainability_evidence(sys_: UnknownInputSystem, name: str) -> tuple[dict, str]:
     """For a printed E, K, N, P or H: the certificate of :func:`direct.fixed_residual_certificate`
-    as residuals for the verdict rules (the excess over the rounding allowance) and a sentence."""
+    as residuals for the verdict rules (the excess over the rounding allowance) and a sentence.
+
+    Parameters
+    ----------
+    sys_ : UnknownInputSystem
+        The system (4.57a), (4.58) (:func:`system`).
+    name : str
+        The claim's name within Chapter 4 (``A``, ``N``, ``F22``, …).
+
+    Returns
+    -------
+    (dict, str)
+        The residual (the excess) by its label, and the sentence for the evidence.
+    """
     eqs, shapes = theorem1_system(sys_)
     rho, allow = direct.fixed_residual_certificate(sys_.p, eqs, shapes, {name: printed(name)},
                                                    {name: half_units(name)})
@@ -91,11 +151,25 @@ def attainability_evidence(sys_: UnknownInputSystem, name: str) -> tuple[dict, s
 
 # ------------------------------------------------------------------ consistency
 def consistency(relation, names: tuple[str, ...]) -> tuple[float, float]:
-    """(max |relation(printed)|, first-order rounding allowance) for a relation among printed values.
+    """(max |relation(printed)|, its largest excess over the first-order rounding allowance) for a
+    relation among printed values.
 
     The allowance is Σ_k |∂R/∂p_k| h_k over every printed entry p_k with half-unit h_k
     (derivatives by a symmetric difference of size h_k; the relations are at most
     bilinear, so this is exact to second order in h).
+
+    Parameters
+    ----------
+    relation : callable
+        The relation's residual as a function of the printed matrices, passed by name.
+    names : tuple of str
+        The printed matrices it reads.
+
+    Returns
+    -------
+    (float, float)
+        The largest residual entry, and the largest excess of an entry over its allowance (0: the
+        relation holds within the printed rounding).
     """
     vals = {k: printed(k) for k in names}
     R0 = np.asarray(relation(**vals), dtype=float)
@@ -126,7 +200,18 @@ RELATIONS = {
 
 
 def consistency_claims(des) -> dict[str, Recomputed]:
-    """One claim per relation of :data:`RELATIONS`, with the recomputed design's residual beside it."""
+    """One claim per relation of :data:`RELATIONS`, with the recomputed design's residual beside it.
+
+    Parameters
+    ----------
+    des : ObserverDesign
+        The recomputed design (:func:`design`).
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     ours = {"ch4.consistent_N22": lambda d: d.N_blocks[1:, 1:] - (d.F22 - d.Z2 @ d.G2),
             "ch4.consistent_N21": lambda d: d.N_blocks[1:, :1] - (d.F21 - d.Z2 @ d.G1),
             "ch4.consistent_N1": lambda d: d.N_blocks[:1] - np.hstack([d.F11, d.F12]),
@@ -160,7 +245,20 @@ def consistency_claims(des) -> dict[str, Recomputed]:
 
 # -------------------------------------------------------------- the printed design
 def design_claims(sys_, des) -> dict[str, Recomputed]:
-    """The quantities printed in §4.4.4, recomputed from the printed system."""
+    """The quantities printed in §4.4.4, recomputed from the printed system.
+
+    Parameters
+    ----------
+    sys_ : UnknownInputSystem
+        The system (4.57a), (4.58) (:func:`system`).
+    des : ObserverDesign
+        Its design (:func:`design`).
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     rc: dict[str, Recomputed] = {}
     conds = {c.label: c for c in unknown_input.conditions(sys_, exact=True)}
     from ._common import cond_claim
