@@ -91,6 +91,19 @@ def drive_design(params: pmsm.PMSMParams = pmsm.NOMINAL, n_d: float = DESIGN_LEA
     observer and simulated machine agree exactly when the parameters do (assumption
     ``ch4.drive_model``).  ``n_d``, ``n_q``, ``pole`` are the design's free parameters (the
     viability study varies them).
+
+    Parameters
+    ----------
+    params : PMSMParams
+        The machine's parameters (default: ``pmsm.NOMINAL``).
+    n_d, n_q : float
+        The load direction's first two entries.
+    pole : float
+        The requested pole of N22.
+
+    Returns
+    -------
+    ObserverDesign
     """
     m = pmsm.linear_model(params, n_d, n_q)
     sys_ = UnknownInputSystem.from_matrices(m["A"], m["B"], m["C"], m["D"], m["L"])
@@ -99,6 +112,16 @@ def drive_design(params: pmsm.PMSMParams = pmsm.NOMINAL, n_d: float = DESIGN_LEA
 
 def drive_observer(des) -> dict:
     """The design as the mapping :class:`replication.simulate.pmsm.DriveSetup` takes.
+
+    Parameters
+    ----------
+    des : ObserverDesign
+        The drive's design (:func:`drive_design`).
+
+    Returns
+    -------
+    dict
+        N, J, H, E, G, the sliding surface's K and the gain, by name.
 
     Raises
     ------
@@ -124,6 +147,20 @@ def decoupling_instability(E, N22: float, params: pmsm.PMSMParams = pmsm.NOMINAL
     (i_d = 0, as the d-current controller holds it) e_1 grows whenever i_q > i_q* = N22/(E21 L_q/L_d)
     — and holding a speed ω against the damping alone takes i_q = B_m ω/k_T, so no speed above
     ω* = k_T i_q*/B_m can be held, whatever the gains.
+
+    Parameters
+    ----------
+    E : ndarray
+        The design's E.
+    N22 : float
+        The design's N22.
+    params : PMSMParams
+        The machine's parameters (default: ``pmsm.NOMINAL``).
+
+    Returns
+    -------
+    dict
+        The coefficient of e_1, N22, i_q* and ω*.
     """
     E, N22 = np.asarray(E, dtype=float), float(N22)
     c = -float(E[1, 0]) * params.Lq / params.Ld  # coefficient of i_q e_1 in ė_1
@@ -172,7 +209,19 @@ def viability_study(des) -> dict:
     for the printed design's p, n_d, n_q against the design algorithm's own E; the speeds the loop
     holds from steady state with e_1(0) = HOLD_E10 (sliding below ω*, a bounded relay limit cycle
     above it, divergence beyond); and a design with other n_d, n_q (same p) run through the
-    1 pu speed step of §4.4.5 with (4.55) fed by ω̂."""
+    1 pu speed step of §4.4.5 with (4.55) fed by ω̂.
+
+    Parameters
+    ----------
+    des : ObserverDesign
+        The drive's design (:func:`drive_design`).
+
+    Returns
+    -------
+    dict
+        The threshold, the design's E, the speeds held, and the alternative design with its
+        threshold and run.
+    """
     th = sensorless_threshold(POLE, *DESIGN_LEAK)
     ob = drive_observer(des)
     holds = []
@@ -190,7 +239,18 @@ def viability_study(des) -> dict:
 
 def physical_load_conditions(params: pmsm.PMSMParams = pmsm.NOMINAL) -> dict:
     """Theorem 2's (4.45) for the load direction of (4.57a), D = [0; 0; −1/J_m], without the
-    n_d = n_q of §4.4.4: does any observer of this chapter decouple the real load torque?"""
+    n_d = n_q of §4.4.4: does any observer of this chapter decouple the real load torque?
+
+    Parameters
+    ----------
+    params : PMSMParams
+        The machine's parameters (default: ``pmsm.NOMINAL``).
+
+    Returns
+    -------
+    dict
+        The condition (4.45) and the product P D.
+    """
     m = pmsm.linear_model(params, 0.0, 0.0)
     sys_ = UnknownInputSystem.from_matrices(m["A"], m["B"], m["C"], m["D"], m["L"])
     by = {c.label: c for c in unknown_input.conditions(sys_, exact=True)}
@@ -210,6 +270,17 @@ def run_scenarios(decouple_with: str) -> dict:
 
     Figs. 4.3/4.4 are the first 1.5 s of the Fig. 4.5 run (the same 1 pu step; the load comes
     at 1.5 s), and the +10 % pattern of the sign sweep is the start of the Fig. 4.7 run.
+
+    Parameters
+    ----------
+    decouple_with : str
+        ``"estimate"`` (ω̂ in (4.55)) or ``"true"`` (ω).
+
+    Returns
+    -------
+    dict
+        Run name -> :class:`~replication.simulate.pmsm.DriveRun` (for the sign sweep, a dict of them by sign
+        pattern).
     """
     ob = drive_observer(drive_design())
     kw = {"decouple_with": decouple_with}
@@ -233,6 +304,11 @@ def reading_runs() -> dict:
     neither ω nor ω̂), so the reluctance torque (L_q − L_d) i_d i_q vanishes and the machine is
     the design model — those runs are the :data:`MEASURED` ones (a test checks they agree to
     rounding).
+
+    Returns
+    -------
+    dict
+        Reading id -> its runs.
     """
     runs = {SENSORLESS: run_scenarios(PRIMARY), MEASURED: run_scenarios(VARIANT)}
     own = {"fig45": _load_run(DESIGN_MODEL)}
@@ -247,7 +323,19 @@ def _parameter_run(signs, t_end_s: float, decouple_with: str):
 
 
 def until(run, t_s: float):
-    """The part of a :class:`~replication.simulate.pmsm.DriveRun` up to ``t_s`` (inclusive)."""
+    """The part of a :class:`~replication.simulate.pmsm.DriveRun` up to ``t_s`` (inclusive).
+
+    Parameters
+    ----------
+    run : DriveRun
+        A run.
+    t_s : float
+        The end [s].
+
+    Returns
+    -------
+    DriveRun
+    """
     keep = run.t_s <= t_s * (1 + TIME_RTOL)
     return dataclasses.replace(run, t_s=run.t_s[keep], t_pu=run.t_pu[keep], sigma=run.sigma[keep],
                                on_surface=run.on_surface[keep], signals={k: v[keep] for k, v in run.signals.items()})
@@ -263,7 +351,13 @@ def _signs_label(signs) -> str:
 
 # ---------------------------------------------------------------- tuning (no simulation)
 def tuning_claims() -> dict[str, Recomputed]:
-    """The tuning values and rules of "Guidelines for Tuning", in exact rationals."""
+    """The tuning values and rules of "Guidelines for Tuning", in exact rationals.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     a, p, a_s, g = (Fraction(str(v)) for v in (ALPHA, POLE, ALPHA_S, GAMMA1))
     rc = {"ch4.tuning_alpha": Recomputed(ALPHA), "ch4.tuning_p": Recomputed(POLE),
           "ch4.tuning_alpha_s": Recomputed(ALPHA_S), "ch4.tuning_gamma1": Recomputed(GAMMA1)}
@@ -309,7 +403,22 @@ def _max_abs(run, key: str, mask=None) -> float:
 def sampled_relay_sawtooth(des, h_s: float = SAMPLE_S, t_end_s: float = WINDOW_S) -> dict:
     """The error equation (4.21) with the sign term sampled every ``h_s`` (zero-order hold,
     the linear part exact: :func:`scipy.signal.cont2discrete`): the saw-tooth a fixed-step or
-    digital implementation of Γ1 sgn(e_y) produces, and its size after reaching."""
+    digital implementation of Γ1 sgn(e_y) produces, and its size after reaching.
+
+    Parameters
+    ----------
+    des : ObserverDesign
+        The drive's design (:func:`drive_design`).
+    h_s : float
+        The sampling period [s].
+    t_end_s : float
+        The horizon [s].
+
+    Returns
+    -------
+    dict
+        The sample times, the error, h_s, the first sign flip, the band after reaching and Γ1 h.
+    """
     from scipy.signal import cont2discrete
 
     Nb, B = des.error_equation()
@@ -336,7 +445,22 @@ SENSORLESS_CHECKS = ("closed form: ė_1 = (N22 − E21 (L_q/L_d) i_q) e_1 on e_y
 
 
 def behaviour_claims(runs: dict, des, reading: str) -> dict[str, Recomputed]:
-    """Every behaviour of §4.4.5 measured on the runs of one reading (:data:`DRIVE_READINGS`)."""
+    """Every behaviour of §4.4.5 measured on the runs of one reading (:data:`DRIVE_READINGS`).
+
+    Parameters
+    ----------
+    runs : dict
+        The runs of the reading (:func:`run_scenarios`).
+    des : ObserverDesign
+        The drive's design (:func:`drive_design`).
+    reading : str
+        The reading's id.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     cex = _sensorless_counterexample(des) if reading == SENSORLESS else None
     rc = {}
     rc.update(fig42_claims(runs["fig42"], des))
@@ -373,7 +497,17 @@ def _controller_structures() -> dict[str, bool]:
 
 
 def sensorless_instability_text(des) -> str:
-    """The derivation and numbers behind the primary configuration's failures (the evidence)."""
+    """The derivation and numbers behind the primary configuration's failures (the evidence).
+
+    Parameters
+    ----------
+    des : ObserverDesign
+        The drive's design (:func:`drive_design`).
+
+    Returns
+    -------
+    str
+    """
     d = decoupling_instability(des.matrices["E"], des.N_blocks[1, 1])
     return (f"With (4.55) evaluated with ω̂, the machine obeys (4.56) plus e_1 [(L_q/L_d) i_q; −(L_d/L_q) i_d; 0], and the "
             f"error equation gains P times it: ė_1 = N21 e_y + (N22 − E21 (L_q/L_d) i_q + E22 (L_d/L_q) i_d) e_1 (N22 = "
@@ -589,7 +723,17 @@ def sawtooth_claim(des) -> Recomputed:
     """Fig. 4.6's saw-tooth 'is due to the sliding mode term in the error dynamics': in continuous
     time (4.21) slides with e_y ≡ 0 from Fig. 4.2's errors (exact integration), so the saw-tooth a
     simulation shows is the sliding-mode term as a fixed-step or digital implementation samples it
-    (zero-order hold every ``SAMPLE_S``): its band is of the order of Γ1 h and halves with h."""
+    (zero-order hold every ``SAMPLE_S``): its band is of the order of Γ1 h and halves with h.
+
+    Parameters
+    ----------
+    des : ObserverDesign
+        The drive's design (:func:`drive_design`).
+
+    Returns
+    -------
+    Recomputed
+    """
     from ..simulate.sliding import simulate_sliding
     from ._common import sliding_events
 
