@@ -106,7 +106,7 @@ def _cli_planted(kind: str, n: int, p: int):
 #: CLI runs of a row, each paired with a run of the kind's n = 8 start-up right before it (the
 #: pairs' median difference is the row's cost beyond start-up: drift of the machine's load
 #: between the pairs cancels, within a pair mostly too); ``design --help`` is run as often
-CLI_REPEAT = 5
+CLI_REPEAT = 3
 #: a CLI run of the table is stopped after this long (a refusal to wait is a row of the table:
 #: the Lipschitz LMI with p = n/4 is a semidefinite program with a cone of order 3(p - r~))
 CLI_TIMEOUT = 120.0
