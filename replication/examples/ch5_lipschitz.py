@@ -972,16 +972,13 @@ PRINTED_LMI_WITNESSES = (
 
 
 def exact_lmi_data(s: LipschitzSystem) -> dict:
-    """F22, G2, P1, P2 of Condition C over the rationals (the design's route with ExactOps)."""
-    import sympy as sp
-
+    """F22, G2, P1, P2 of Condition C over the rationals (the design's route, ``lipschitz.lmi_blocks``,
+    with ExactOps)."""
     from ..observers.backends import ExactOps
 
-    rt = partition_L(s.L, s.C, None, lp.SPEC.sliding).r_tilde
+    part = partition_L(s.L, s.C, None, lp.SPEC.sliding)
     sk = lp.SPEC.skeleton(s, s.exact["L"], ExactOps)
-    F, G, Sp, Pr = core.fg_blocks(sk, None, rt, ExactOps)
-    Om = sp.Matrix.vstack(s.exact["C"], sp.zeros(*s.exact["C"].shape))
-    return dict(F22=F[1][1], G2=G[1], P1=sk.extras["L"][rt:, :] - sk.Psi[rt:, :] @ Sp @ Om, P2=Pr @ Om, r_tilde=rt)
+    return dict(lp.lmi_blocks(sk, None, part, lp.omega(s, ExactOps), ExactOps), r_tilde=part.r_tilde)
 
 
 def printed_lmi_matrix(form: str, R, T, b1, b2, F22, G2, P1, P2, gamma):

@@ -95,16 +95,19 @@ def lmi_matrix(R, T, beta1, beta2, F22, G2, P1, P2, gamma):
     return cp.bmat(rows) if expr else np.block(rows)
 
 
-def lmi_blocks(sk, factor, part, Omega) -> dict:
+def lmi_blocks(sk, factor, part, Omega, ops=None) -> dict:
     """F11 … G2 from the core and P1 = L2 − Ψ2 Σ⁺ Ω, P2 = (I − ΣΣ⁺) Ω of (5.24): P_q = P1 − Z2 P2 (5.28).
 
     Parameters
     ----------
     sk : Skeleton
-    factor : linalg.SVDFactor
+    factor : linalg.SVDFactor or None
+        The SVD of Σ (floating point), None in exact arithmetic.
     part : Partition
-    Omega : ndarray
-        [C; 0], so that [E K] Ω = E C.
+    Omega : matrix
+        [C; 0], so that [E K] Ω = E C (:func:`omega`).
+    ops : FloatOps or ExactOps, optional
+        The arithmetic of ``sk`` (default floating point).
 
     Returns
     -------
@@ -112,9 +115,8 @@ def lmi_blocks(sk, factor, part, Omega) -> dict:
         F11, F12, F21, F22, G1, G2 (the blocks of N = F − Z G, (5.41)) and Condition C's P1, P2.
     """
     rt = part.r_tilde
-    F, G, Sp, Pr = core.fg_blocks(sk, factor, rt, FloatOps())
-    L2 = np.asarray(sk.extras["L"])[rt:]
-    Psi2 = np.asarray(sk.Psi)[rt:]
+    F, G, Sp, Pr = core.fg_blocks(sk, factor, rt, FloatOps() if ops is None else ops)
+    L2, Psi2 = sk.extras["L"][rt:, :], sk.Psi[rt:, :]
     return dict(F11=F[0][0], F12=F[0][1], F21=F[1][0], F22=F[1][1], G1=G[0], G2=G[1], P1=L2 - Psi2 @ Sp @ Omega,
                 P2=Pr @ Omega)
 
@@ -785,18 +787,23 @@ def lmi_data(system: LipschitzSystem, rtol=None) -> tuple[dict, int]:
     return lmi_blocks(sk, factor, part, omega(system)), part.r_tilde
 
 
-def omega(system: LipschitzSystem) -> np.ndarray:
+def omega(system: LipschitzSystem, ops=None):
     """Ω = [C; 0] of (5.24), so that [E K] Ω = E C.
 
     Parameters
     ----------
     system : LipschitzSystem
+    ops : FloatOps or ExactOps, optional
+        The arithmetic (default floating point).
 
     Returns
     -------
-    ndarray
+    matrix
     """
-    return np.vstack([system.C, np.zeros_like(system.C)])
+    if ops is None:
+        return np.vstack([system.C, np.zeros_like(system.C)])
+    C = ops.asmatrix(ops.matrices(system)["C"])
+    return ops.vstack(C, ops.zeros(*C.shape))
 
 
 def max_feasible_gamma(system: LipschitzSystem, *, hi: float = 1e3, rel: float = 1e-3) -> tuple[float, int]:
