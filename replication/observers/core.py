@@ -47,7 +47,7 @@ from .stabilisation import GivenZ2, Stabilisation, StabilisationContext
 sp = lazy_import("sympy")
 
 __all__ = ["design", "conditions", "exact_design", "check_rtol", "verify", "fg_blocks", "float_skeleton", "prepare",
-           "Prepared", "assemble", "general_solution"]
+           "Prepared", "assemble", "free_parameter_solution"]
 
 
 # ------------------------------------------------------------------ inputs
@@ -555,7 +555,7 @@ def _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, conds, rtol)
     Z1 = np.zeros((rt, k)) if Z1 is None or (rt == 0 and np.size(Z1) == 0) else linalg.as_float_matrix(Z1, "Z1")
     if Z1.shape != (rt, k):
         raise InvalidSystem(f"Z1: must be {rt}x{k} (r~ rows, one column per row of Sigma), got {Z1.shape[0]}x{Z1.shape[1]}")
-    X, N = general_solution(FloatOps(rtol), sk, F, G, Sp, Pr, Z1, stab.Z2, rt, stab.N22)
+    X, N = free_parameter_solution(FloatOps(rtol), sk, F, G, Sp, Pr, Z1, stab.Z2, rt, stab.N22)
     named = _split_columns(spec, system, X)
     m = spec.assemble(system, N, named, FloatOps(rtol), sk, part.Q @ system.L)
     Q = part.Q
@@ -571,9 +571,11 @@ def _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, conds, rtol)
     return ObserverDesign(spec.kind, system, rt, Q, part.G, back, blocks, stab, conds, verification, spec, extras)
 
 
-def general_solution(ops, sk: Skeleton, F, G, Sp, Pr, Z1, Z2, r_tilde: int, N22=None):
+def free_parameter_solution(ops, sk: Skeleton, F, G, Sp, Pr, Z1, Z2, r_tilde: int, N22=None):
     """Steps 5–6 in either arithmetic: X_i = Ψ_i Σ⁺ + Z_i (I − ΣΣ⁺) (the general solution of
     X Σ = Ψ) and N_ij = F_ij − Z_i G_j (step 3 of the module docstring; (5.40), (5.41) in Chapter 5).
+    (``linalg.general_solution`` is the same X for one float X Σ = Ψ with its own SVD; here Σ⁺ and
+    I − ΣΣ⁺ come from :func:`fg_blocks`, in either arithmetic.)
 
     Parameters
     ----------
@@ -832,7 +834,7 @@ def exact_design(spec: Spec, system, Z1=None, Z2=None, **options) -> dict:
         Z2 = ops.zeros(p - rt, k)
     Z1 = ops.zeros(rt, k) if Z1 is None else ops.asmatrix(Z1)
     Z2 = ops.asmatrix(Z2)
-    X, N = general_solution(ops, sk, F, G, Sp, Pr, Z1, Z2, rt)
+    X, N = free_parameter_solution(ops, sk, F, G, Sp, Pr, Z1, Z2, rt)
     named = _split_columns(spec, system, X)
     m = spec.assemble(system, N, named, ops, sk, system.exact["L"])
     Cx = system.exact["C"]
