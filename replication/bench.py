@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from . import planted
+from .families import FAMILIES
 from .observers import SPECS
 from .observers.backends import FloatOps
 from .outputs import write_text
@@ -27,14 +27,8 @@ SEED = 20081101
 
 
 def _planted(kind: str, rng, n: int):
-    """A planted system of size n for KIND, or None when the kind has no planted builder."""
-    p, rt, r = 3, 1, max(2, n // 2)
-    if kind == "neutral":
-        return planted.neutral(rng, n, r, p, rt)
-    if kind == "descriptor":
-        return planted.descriptor(rng, n, n + max(1, n // 4), r, p, rt)
-    builder = getattr(planted, kind.replace("-", "_"), None)
-    return builder(rng, n, r, p, rt) if builder else None
+    """A planted system of size n for KIND (its family's sized builder: p = 3, r~ = 1, r = n/2)."""
+    return FAMILIES[kind].sized(rng, n, max(2, n // 2), 3, 1)
 
 
 def _best_of(fn, repeat: int) -> float:
@@ -61,7 +55,7 @@ def design_scaling() -> str:
     from .observers import core
 
     lines = ["## Design cost against three SVDs of Σ", "",
-             "Planted systems with an observer by construction (`replication.planted`: p = 3, r~ = 1 (0 for darouach), "
+             "Planted systems with an observer by construction (`replication.families`: p = 3, r~ = 1 (0 for darouach), "
              "r = n/2; lipschitz with gamma = 1e-3). "
              "Design: `replication.observers.core.design` with the chapter's spec (existence conditions in their "
              "deciding form, Z2 by pole placement or, for lipschitz, the LMI; self-verification). Reference: three `numpy.linalg.svd(Sigma, "
@@ -71,8 +65,6 @@ def design_scaling() -> str:
         rng = np.random.default_rng([SEED, len(kind)])
         for n in SIZES:
             pl = _planted(kind, rng, n)
-            if pl is None:
-                break
             S = np.asarray(spec.skeleton(pl.system, pl.system.L, FloatOps()).Sigma)
             rep = 1 if n >= 256 else 3
             holder = {}
@@ -95,12 +87,7 @@ CLI_EXTRA = (("neutral", 256, 65),)
 def _cli_planted(kind: str, n: int, p: int):
     """A planted system of size n with p functionals (r = n/2, r~ = 1; 0 for darouach)."""
     rng = np.random.default_rng([SEED, len(kind), n, p])
-    r, rt = max(2, n // 2), 1
-    if kind == "neutral":
-        return planted.neutral(rng, n, r, p, rt)
-    if kind == "descriptor":
-        return planted.descriptor(rng, n, n + max(1, n // 4), r, p, rt)
-    return getattr(planted, kind.replace("-", "_"))(rng, n, r, p, rt)
+    return FAMILIES[kind].sized(rng, n, max(2, n // 2), p, 1)
 
 
 #: CLI runs a row (the best is shown; the start-up is the best of twice as many): CPU time too

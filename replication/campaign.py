@@ -7,8 +7,9 @@ counterexample (exact integer data) of any disagreement.  The report renders it.
 
 The systems come from the same generators as the property tests of
 ``tests/test_properties.py``: :func:`draw_case` draws every entry from a *source* — a
-numpy Generator here (:class:`RngSource`), hypothesis primitives in the tests — and builds
-the system with :mod:`replication.planted`, so that both exercise the same families:
+numpy Generator here (:class:`RngSource`), hypothesis primitives in the tests — through
+the KIND's family (:data:`replication.families.FAMILIES`), so that both exercise the same
+constructions (:mod:`replication.families.violations`):
 
 * ``planted``: an observer exists by construction (p − r̃ ≥ 1 mostly; with a redundant
   measurement about half the time, which gives N22 modes that Z2 can move);
@@ -20,12 +21,13 @@ the system with :mod:`replication.planted`, so that both exercise the same famil
 * ``axis`` / ``near-axis``: the same with the mode on, or within 1e-8 of, the imaginary
   axis (the answer must be reported as unreliable or settled exactly, never guessed);
 * ``lmi-gamma`` (Lipschitz only): ``hidden-stable`` with a large γ, for which the derived
-  LMI fails by construction (:data:`LMI_GAMMA_FACTOR`);
+  LMI fails by construction (:data:`replication.families.lipschitz.LMI_GAMMA_FACTOR`);
 
 each possibly followed by a change of state, output, input (and equation) basis.
 
-The independent oracle is :mod:`replication.direct`: Theorem 1's equations vectorised
-(Kronecker products), solved by least squares, none of Σ, Ψ, A_u.  Its solution set gives
+The independent oracle is the family's (:meth:`replication.families.Family.direct`,
+:mod:`replication.direct`): Theorem 1's equations vectorised (Kronecker products), solved
+by least squares, none of Σ, Ψ, A_u.  Its solution set gives
 the attainable N22 = N0 − Z G directly, so "a Hurwitz N22 exists" is decided by a PBH
 test written here (:func:`independent_detectability`) on the pair it yields.
 """
@@ -33,35 +35,29 @@ from __future__ import annotations
 
 import json
 import sys
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import direct, planted
 from .errors import InvalidSystem
+from .families import CONSTRUCTIONS, FAMILIES, Case, family_of
+from .families.blocks import full_rank_rows, output_matrix
+from .families.violations import NEAR_AXIS_MODES
+from .systems import DescriptorSystem
 from .tolerances import DIRECT_RTOL, LMI_MARGIN
-from .systems import DescriptorSystem, LipschitzSystem, NeutralSystem
 
-__all__ = ["RngSource", "Reject", "Case", "Tally", "KINDS", "FAMILIES", "draw_case", "draw_planted", "draw_hurwitz",
-           "draw_poles", "change_basis", "draw_identity_functional", "draw_unknown_input_form", "direct_solution",
+__all__ = ["RngSource", "Reject", "Case", "Tally", "KINDS", "CONSTRUCTIONS", "draw_case",
+           "draw_poles", "change_basis", "draw_identity_functional", "draw_unknown_input_form",
            "independent_detectability", "deciding_decisions", "system_data", "evaluate_case",
            "evaluate_identity_functional", "evaluate_corollary", "multiset_contains", "lyapunov_decreases", "tasks",
            "run_task", "merge", "run", "main"]
 
-#: the KINDs in thesis order, and the families of :func:`draw_case`
-KINDS = ("darouach", "neutral", "unknown-input", "lipschitz", "descriptor")
-FAMILIES = ("planted", "hidden-stable", "hidden-input", "hidden-mode", "axis", "near-axis", "lmi-gamma")
+#: the KINDs in thesis order (those of the family registry; the constructions of :func:`draw_case`
+#: are :data:`CONSTRUCTIONS`, the "families" of CAMPAIGN.json)
+KINDS = tuple(FAMILIES)
 #: entries of the drawn blocks are integers in [-ENTRY, ENTRY] (small, so every system is
 #: exact data and a counterexample is readable)
 ENTRY = 2
-#: the near-axis modes: within 1e-8 of the imaginary axis (the issue's "within 1e-8"),
-#: well inside NEAR_AXIS_RTOL = 1e-7, so a floating-point decision must not be trusted
-NEAR_AXIS_MODES = (-5e-9, 5e-9, -1e-9, 1e-9)
-#: the large Lipschitz constant of the ``lmi-gamma`` family, relative to ‖N22‖ of the planted
-#: observer: on the unobservable subspace U of (F22, G2) (not empty: a fixed mode is planted)
-#: the LMI's (1,1) block gives 2γ²t ≤ 2‖F22|U‖ ≤ 2‖N22‖ (R ≼ I), so t ≤ ‖N22‖/γ² = 1e-8 <
-#: LMI_MARGIN: infeasible by construction
-LMI_GAMMA_FACTOR = 1e4
 #: fixed modes are compared to this relative accuracy: an eigenvalue of a Jordan block of size m
 #: is computed only to about eps^(1/m) (7e-4 for m = 5, the largest block drawn here); the planted
 #: eigenvalues are integers or −a ± i√(bc), at least 0.5 apart, so this still tells them apart
@@ -104,202 +100,9 @@ class RngSource:
         raise Reject()
 
 
-@dataclass
-class Case:
-    """A drawn system and what its construction guarantees.
-
-    Attributes
-    ----------
-    kind, family : str
-    system : object
-    r_tilde : int
-        r̃ of the construction (the partition's, checked when built).
-    expect : str
-        "exists", "solvability" (fails), "detectability" (fails), "unreliable" (a mode on or
-        near the axis: must not be decided in floating point), "lmi" (fails), or "any"
-        (KIND lipschitz: the LMI decides).
-    planted_N22 : ndarray or None
-        An attainable N22 (its spectrum contains every fixed mode).
-    redundant : bool
-        The construction has a redundant measurement.
-    transforms : tuple of str
-        Which changes of basis were applied.
-    base : object
-        The system before the changes of basis.
-    extra : dict
-        What else was drawn (the shape class, the block of a hidden mode).
-    """
-
-    kind: str
-    family: str
-    system: object
-    r_tilde: int
-    expect: str
-    planted_N22: np.ndarray | None = None
-    redundant: bool = False
-    transforms: tuple = ()
-    base: object = None
-    extra: dict = field(default_factory=dict)
-
-
-# --------------------------------------------------------------------- blocks
-def draw_hurwitz(src, k: int) -> np.ndarray:
-    """A k × k integer block upper-triangular matrix with eigenvalues in the open left
-    half-plane: 1×1 blocks −d (d = 1..4, repeats allowed) and 2×2 blocks [[a, b], [−c, a]]
-    (a = −1, −2; b, c = 1, 2: eigenvalues a ± i√(bc)); integers above the blocks."""
-    N = np.triu(src.matrix(k, k), 1) if k else np.zeros((0, 0))
-    i = 0
-    while i < k:
-        if i + 1 < k and src.integer(0, 2) == 0:
-            a, b, c = -src.integer(1, 2), src.integer(1, 2), src.integer(1, 2)
-            N[i:i + 2, i:i + 2] = [[a, b], [-c, a]]
-            i += 2
-        else:
-            N[i, i] = -src.integer(1, 4)
-            N[i + 1:, i] = 0.0
-            i += 1
-    return N
-
-
-def output_matrix(src, r: int, n: int) -> np.ndarray:
-    """C = [X I_r] (full row rank by construction; the changes of basis mix it)."""
-    return np.hstack([src.matrix(r, n - r), np.eye(r)])
-
-
-def _shape(src, kind: str) -> dict:
-    """Sizes; with probability about 1/6 each a degenerate shape: p − r̃ = 0, r̃ = 0 or a
-    square invertible L (p = number of columns of L).  k = p − r̃ is drawn before r so
-    that k ≥ 2 (room for complex pairs and for movable and fixed modes together) is common."""
-    shape = ("general", "general", "general", "k0", "rt0", "squareL")[src.integer(0, 5)]
-    if kind == "descriptor":
-        N = src.integer(2, 5)
-        n = src.integer(min(2, N), N)  # n >= 2 leaves room for a redundant equation
-        cols = N
-    else:
-        n = src.integer(2, 5) if kind != "neutral" else src.integer(2, 4)
-        N = cols = n
-    k = src.integer(1, min(n, cols - 1))  # k <= n (P2 has k rows), r + k <= columns (rank [C; L])
-    r = src.integer(1, cols - k)
-    rt = src.integer(0, r)
-    if shape == "squareL" and cols - r <= n:
-        k, rt = cols - r, r
-    elif shape == "k0":
-        k = 0
-    elif shape == "rt0":
-        rt = 0
-    if kind == "darouach":  # no sliding part: the whole L is L2 (r~ = 0), p <= n
-        k, rt = (n if shape == "squareL" else src.integer(1, n)), 0
-    return dict(shape=shape, n=n, N=N, r=r, k=k, rt=rt, m=src.integer(1, 2), q=src.integer(0, 2))
-
-
-def _redundant(src, d: dict) -> bool:
-    """A redundant measurement about half the time, where the construction allows it (k < n)."""
-    return d["k"] < d["n"] and src.integer(0, 1) == 1
-
-
-def _full_rank_rows(src, rows: int, cols: int) -> np.ndarray:
-    """[I_rows Y]: full row rank by construction (the changes of basis mix it)."""
-    return np.hstack([np.eye(rows), src.matrix(rows, cols - rows)]) if rows else np.zeros((0, cols))
-
-
-def _functional_gain(src, rt: int, k: int, r: int) -> np.ndarray:
-    """The observer's gain on y (M of (3.19)/(6.18), E of (4.13)): its first r̃ rows
-    [I Y] (so that L1 = G C has full row rank r̃), the other k rows free."""
-    return np.vstack([_full_rank_rows(src, rt, r), src.matrix(k, r)])
-
-
-def _state_rows(src, k: int, n: int, N: int, r: int) -> np.ndarray:
-    """E of (3.1)/(6.2): its first k rows [I_k Z 0] (independent of C = [X I_r] by
-    construction, so rank [C; L] = r + k), the others free."""
-    head = np.hstack([np.eye(k), src.matrix(k, N - k - r), np.zeros((k, r))])
-    return np.vstack([head, src.matrix(n - k, N)])
-
-
-def _coefficients(src, width: int, nonzero_from: int) -> np.ndarray:
-    """A row of integers with an entry ≠ 0 at or after ``nonzero_from`` (the L2 part of a
-    redundant relation must be nonzero for it to move a mode)."""
-    v = src.matrix(1, width)[0]
-    if nonzero_from < width and not np.any(v[nonzero_from:]):
-        v[nonzero_from] = 1.0
-    return v
-
-
-def draw_planted(src, kind: str, gamma: float | None = None) -> Case:
-    """A system of KIND with an observer by construction (:mod:`replication.planted`).
-
-    Parameters
-    ----------
-    src : RngSource or the tests' hypothesis source
-    kind : str
-    gamma : float, optional
-        Lipschitz constant (KIND lipschitz; default drawn from 1e-3, 1e-2, 1e-1).
-
-    Returns
-    -------
-    Case
-
-    Raises
-    ------
-    Reject
-        Through ``src.reject()`` when a rank condition of the construction fails.
-    """
-    d = _shape(src, kind)
-    n, N, r, k, rt, m = d["n"], d["N"], d["r"], d["k"], d["rt"], d["m"]
-    p = rt + k
-    red = _redundant(src, d)
-    N22 = draw_hurwitz(src, k)
-    B = src.matrix(n, m)
-    C = output_matrix(src, r, N)
-    Mg = _functional_gain(src, rt, k, r)
-    try:
-        if kind in ("descriptor", "neutral"):
-            g = _coefficients(src, r, 0) if red else None
-            rel = (g, _coefficients(src, p, rt), src.matrix(1, r)[0]) if red else None
-            if kind == "descriptor":
-                pl = planted.descriptor_from_blocks(_state_rows(src, k, n, N, r), C, Mg, src.matrix(k, rt), N22,
-                                                    src.matrix(k, r), src.matrix(n - k, N), B, rel)
-            else:
-                E = np.eye(n) if src.integer(0, 1) else _state_rows(src, k, n, n, r)
-                pl = planted.neutral_from_blocks(E, C, Mg, src.matrix(k, rt), N22, src.matrix(k, r), src.matrix(k, r),
-                                                 src.matrix(n - k, n), src.matrix(n - k, n), src.matrix(n - k, n), B,
-                                                 rel + (src.matrix(1, r)[0],) if red else None)
-        else:
-            J2, A_rest = src.matrix(k, r), src.matrix(n - k, n)
-            rel = (_coefficients(src, p, rt), src.matrix(1, r)[0]) if red else None
-            if kind == "unknown-input":
-                pl = planted.unknown_input_from_blocks(C, Mg, N22, J2, A_rest, src.matrix(n - k, d["q"]), B, rel)
-            elif kind == "darouach":
-                pl = planted.linear_from_blocks(C, Mg, N22, J2, A_rest, B, rel)
-            else:
-                g = gamma if gamma is not None else (1e-3, 1e-2, 1e-1)[src.integer(0, 2)]
-                pl = planted.lipschitz_from_blocks(C, Mg, N22, J2, A_rest, B, g, rel)
-    except (ValueError, InvalidSystem):
-        src.reject()
-    expect = "exists" if kind != "lipschitz" else "any"
-    return Case(kind, "planted", pl.system, pl.r_tilde, expect, pl.N22, red, (), pl.system, dict(shape=d["shape"]))
-
-
-def draw_unstable_block(src) -> np.ndarray:
-    """A block that is not Hurwitz: λ = 1, 2; the pair 1 ± i b; or a Jordan block at 1."""
-    which = src.integer(0, 2)
-    if which == 0:
-        return np.array([[float(src.integer(1, 2))]])
-    if which == 1:
-        b = float(src.integer(1, 2))
-        return np.array([[1.0, b], [-b, 1.0]])
-    return np.array([[1.0, 1.0], [0.0, 1.0]])
-
-
-def draw_axis_block(src) -> np.ndarray:
-    """A block with eigenvalues on the imaginary axis: 0, or ± i b."""
-    if src.integer(0, 1) == 0:
-        return np.zeros((1, 1))
-    b = float(src.integer(1, 2))
-    return np.array([[0.0, b], [-b, 0.0]])
-
-
+# --------------------------------------------------------------------- draws
 def draw_case(src, kind: str, family: str, transform: bool | None = None) -> Case:
-    """A system of KIND from FAMILY (module docstring), possibly in other bases.
+    """A system of KIND from the construction FAMILY (module docstring), possibly in other bases.
 
     Parameters
     ----------
@@ -307,7 +110,8 @@ def draw_case(src, kind: str, family: str, transform: bool | None = None) -> Cas
     kind : str
         One of :data:`KINDS`.
     family : str
-        One of :data:`FAMILIES` ("lmi-gamma" only for KIND lipschitz).
+        One of the KIND family's constructions (:data:`CONSTRUCTIONS`; "lmi-gamma" only for
+        KIND lipschitz).
     transform : bool, optional
         Apply a change of basis (default: drawn, about half the time).
 
@@ -320,52 +124,14 @@ def draw_case(src, kind: str, family: str, transform: bool | None = None) -> Cas
     Reject
         Through ``src.reject()``.
     ValueError
-        An unknown family, or "lmi-gamma" for another KIND.
+        A construction the KIND does not have (e.g. "lmi-gamma" for another KIND).
+    KeyError
+        An unknown KIND.
     """
-    if family == "lmi-gamma" and kind != "lipschitz":
-        raise ValueError("the lmi-gamma family is for KIND lipschitz")
-    base = draw_planted(src, kind, gamma=1.0 if family == "lmi-gamma" else None)
-    case = _violate(src, base, family)
+    case = FAMILIES[kind].draw(src, family)
     if transform if transform is not None else src.integer(0, 1):
         case = change_basis(src, case)
     return case
-
-
-def _violate(src, base: Case, family: str) -> Case:
-    s = base.system
-    if family == "planted":
-        return base
-    if family in ("hidden-stable", "lmi-gamma"):
-        blk = np.array([[-float(src.integer(1, 3))]])
-        sysx = planted.with_hidden_mode(s, blk)
-        N22 = _blockdiag(base.planted_N22, blk)
-        if family == "lmi-gamma":
-            from .systems import LipschitzSystem
-
-            g = LMI_GAMMA_FACTOR * max(1.0, float(np.linalg.norm(N22, 2)))
-            sysx = LipschitzSystem.from_matrices(sysx.A, sysx.B, sysx.C, sysx.L, g)
-        expect = "lmi" if family == "lmi-gamma" else base.expect
-        return Case(base.kind, family, sysx, base.r_tilde, expect, N22,
-                    base.redundant, (), None, {**base.extra, "mode_block": blk})
-    if family == "hidden-input":
-        return Case(base.kind, family, planted.with_hidden_input(s), base.r_tilde, "solvability", None,
-                    base.redundant, (), None, base.extra)
-    if family in ("hidden-mode", "axis", "near-axis"):
-        if family == "hidden-mode":
-            blk, expect = draw_unstable_block(src), "detectability"
-        elif family == "axis":
-            blk, expect = draw_axis_block(src), "unreliable"
-        else:
-            blk, expect = np.array([[NEAR_AXIS_MODES[src.integer(0, len(NEAR_AXIS_MODES) - 1)]]]), "unreliable"
-        sysx = planted.with_hidden_mode(s, blk)
-        N22 = None if base.planted_N22 is None else _blockdiag(base.planted_N22, blk)
-        return Case(base.kind, family, sysx, base.r_tilde, expect, N22, base.redundant, (), None,
-                    {**base.extra, "mode_block": blk})
-    raise ValueError(f"unknown family {family!r}")
-
-
-def _blockdiag(X, Y):
-    return np.block([[X, np.zeros((X.shape[0], Y.shape[1]))], [np.zeros((Y.shape[0], X.shape[1])), Y]])
 
 
 def _shears(src, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -402,7 +168,7 @@ def change_basis(src, case: Case) -> Case:
     T, Ti = _shears(src, s.C.shape[1])
     W, _ = _shears(src, s.C.shape[0])
     V, _ = _shears(src, s.B.shape[1])
-    S = _shears(src, s.E.shape[0])[0] if isinstance(s, (NeutralSystem, DescriptorSystem)) else None
+    S = _shears(src, s.E.shape[0])[0] if FAMILIES[case.kind].implicit else None
     try:
         new = planted.transformed(s, T=T, T_inv=Ti, W=W, V=V, S=S)
     except InvalidSystem:
@@ -442,35 +208,6 @@ def draw_poles(src, count: int) -> list[complex]:
 
 
 # ------------------------------------------------------------------- oracles
-def direct_solution(system, r_tilde: int) -> direct.DirectSolution:
-    """Theorem 1's equations of the system's chapter, vectorised (:mod:`replication.direct`).
-
-    Parameters
-    ----------
-    system : object
-        L in the thesis' form (its first r̃ rows in the row space of C).
-    r_tilde : int
-
-    Returns
-    -------
-    replication.direct.DirectSolution
-    """
-    from types import SimpleNamespace
-
-    from .systems import UnknownInputSystem
-
-    if isinstance(system, NeutralSystem):
-        return direct.neutral_direct(system, r_tilde)
-    if isinstance(system, DescriptorSystem):
-        return direct.descriptor_direct(system, r_tilde)
-    if isinstance(system, UnknownInputSystem):
-        return direct.unknown_input_direct(system, r_tilde)
-    # Chapters 2 and 5: the Chapter 4 equations with D = 0 (n × 0)
-    s = SimpleNamespace(A=system.A, C=system.C, L=system.L, D=np.zeros((system.n, 0)), p=system.p, r=system.r)
-    eqs, shapes = direct.unknown_input_equations(s)
-    return direct.solve_direct(system.p, eqs, shapes, r_tilde)
-
-
 def _row_basis(M: np.ndarray, tol: float) -> np.ndarray:
     """Orthonormal rows spanning the rows of M (singular values above ``tol``)."""
     if M.size == 0:
@@ -617,13 +354,13 @@ def draw_unknown_input_form(src, case: int, w_deficient: bool = False):
         L = np.eye(N)
     elif case == 2:
         rt = src.integer(0, r)
-        L = np.vstack([_full_rank_rows(src, rt, r) @ C, src.matrix(N - r, N)]) if N > r else None
+        L = np.vstack([full_rank_rows(src, rt, r) @ C, src.matrix(N - r, N)]) if N > r else None
         if L is None or linalg.rank_decision(np.vstack([C, L])).rank != N:
             src.reject()
     else:
         p = src.integer(1, N)
         rt = src.integer(max(0, r + p - N), min(r, p)) if max(0, r + p - N) <= min(r, p) else src.reject()
-        L = np.vstack([_full_rank_rows(src, rt, r) @ C, src.matrix(p - rt, N)])
+        L = np.vstack([full_rank_rows(src, rt, r) @ C, src.matrix(p - rt, N)])
         if linalg.rank_decision(L).rank != p or linalg.rank_decision(np.vstack([C, L])).rank != r + p - rt:
             src.reject()
     try:
@@ -682,8 +419,8 @@ def system_data(system) -> dict:
         return int(x) if x == int(x) and abs(x) < 2 ** 53 else x
 
     out = {name: [[num(v) for v in row] for row in np.atleast_2d(M)] for name, M in system.floats.items()}
-    if isinstance(system, LipschitzSystem):
-        out["gamma"] = num(system.gamma)
+    for key in family_of(system).spec.scalar_keys:  # γ of (5.19)
+        out[key] = num(getattr(system, key))
     out["class"] = type(system).__name__
     return out
 
@@ -734,12 +471,13 @@ def _expected_outcome(case: Case, got: str) -> bool | None:
 
     A Lipschitz system of the near-axis family whose fixed mode λ is stable, |Re λ| ≤ 5e-9,
     can be refused by the LMI: on λ's eigenvector the LMI's (1,1) block gives t ≤ |Re λ|/γ²
-    (as for :data:`LMI_GAMMA_FACTOR`).  That proves infeasibility at LMI_MARGIN only when
-    max |NEAR_AXIS_MODES|/γ² < LMI_MARGIN; for a smaller γ the construction does not say.
+    (as for :data:`replication.families.lipschitz.LMI_GAMMA_FACTOR`).  That proves
+    infeasibility at LMI_MARGIN only when max |NEAR_AXIS_MODES|/γ² < LMI_MARGIN; for a
+    smaller γ the construction does not say.
     """
     if got in EXPECTED[case.expect]:
         return True
-    if case.kind == "lipschitz" and case.family == "near-axis" and got == "lmi":
+    if FAMILIES[case.kind].lmi and case.family == "near-axis" and got == "lmi":
         bound = max(abs(m) for m in NEAR_AXIS_MODES) / case.system.gamma ** 2
         return True if bound < LMI_MARGIN else None
     return False
@@ -790,9 +528,10 @@ def evaluate_case(case: Case, tally: Tally, dist: dict) -> None:
     dist : dict
         Counters of what was drawn, filled in.
     """
-    from .observers import SPECS, core
+    from .observers import core
 
-    spec, s, kind = SPECS[case.kind], case.system, case.kind
+    fam, s, kind = FAMILIES[case.kind], case.system, case.kind
+    spec = fam.spec
     out, d = _outcome(spec, s)
     k = s.p - case.r_tilde
     dist["outcome: " + out.split(":")[0]] = dist.get("outcome: " + out.split(":")[0], 0) + 1
@@ -803,14 +542,14 @@ def evaluate_case(case: Case, tally: Tally, dist: dict) -> None:
                  f"the design's outcome for the {case.family} family is what its construction guarantees "
                  f"({' or '.join(EXPECTED[case.expect])}"
                  + (", or the LMI refused where t <= |Re lambda|/gamma^2 < LMI_MARGIN proves it infeasible)"
-                    if kind == "lipschitz" and case.family == "near-axis" else ")"),
+                    if fam.lmi and case.family == "near-axis" else ")"),
                  _expected_outcome(case, got), s, f"outcome {out}")
     if case.expect in ("solvability", "detectability", "lmi") and role == case.expect:
         tally.record(f"{kind}: a violation by construction is a reliable refusal",
                      "the refused condition of a clear violation is flagged reliable (not fragile)",
                      not out.endswith("(fragile)"), s, f"outcome {out}")
     sx, rt = _thesis_form(s)
-    ds = direct_solution(sx, rt)
+    ds = fam.direct(sx, rt)
     ind = independent_detectability(ds, rt)
     try:
         conds = core.conditions(spec, s)
@@ -827,7 +566,7 @@ def evaluate_case(case: Case, tally: Tally, dist: dict) -> None:
                      "deciding detectability form does", agree, s)
     if d is not None:
         _record_design(tally, case, d, ind, dist)
-    if case.transforms and kind != "lipschitz":
+    if case.transforms and not fam.lmi:
         out_b, d_b = _outcome(spec, case.base)
         same = out_b == out and (d is None or multiset_contains(d.fixed_modes, d_b.fixed_modes)
                                  and len(d.fixed_modes) == len(d_b.fixed_modes))
@@ -873,7 +612,7 @@ def _record_condition(tally, kind, c, ds, ind, s) -> None:
 def _record_design(tally, case, d, ind, dist) -> None:
     kind, s = case.kind, case.system
     k = s.p - d.r_tilde
-    if kind != "lipschitz":
+    if not FAMILIES[kind].lmi:
         fixed = len(d.fixed_modes)
         ok = fixed == ind["fixed"] and (case.planted_N22 is None or
                                         multiset_contains(np.linalg.eigvals(case.planted_N22), d.fixed_modes))
@@ -882,7 +621,7 @@ def _record_design(tally, case, d, ind, dist) -> None:
     else:
         fixed = ind["fixed"] or 0
         if k:
-            tally.record("lipschitz: certificate", "a feasible LMI makes V = e1' R e1 decrease on the surface for every "
+            tally.record(f"{kind}: certificate", "a feasible LMI makes V = e1' R e1 decrease on the surface for every "
                          "f with |f~| <= gamma |e1| (from the returned N, P, R, beta1, beta2)",
                          lyapunov_decreases(d, s), s)
     key = "movable and fixed" if fixed and k - fixed else "movable only" if k - fixed else "fixed only" if k else "empty"
@@ -971,7 +710,7 @@ def evaluate_corollary(s, case_no: int, tally: Tally) -> None:
     from .observers import descriptor_corollaries as cor
 
     sx, rt = _thesis_form(s)
-    ind = independent_detectability(direct_solution(sx, rt), rt)
+    ind = independent_detectability(FAMILIES["descriptor"].direct(sx, rt), rt)  # §6.3: KIND descriptor
     exists = ind["exists"] if ind["reliable"] else None
 
     def rec(cid, statement, conds):
@@ -1015,8 +754,8 @@ def tasks(count: int = COUNT, count_special: int = COUNT_SPECIAL, chunk: int = C
         out.extend((what, a, b, i, min(i + chunk, n)) for i in range(0, n, chunk))
 
     for ki, kind in enumerate(KINDS):
-        for fi, fam in enumerate(FAMILIES):
-            if not (fam == "lmi-gamma" and kind != "lipschitz"):
+        for fi, fam in enumerate(CONSTRUCTIONS):
+            if fam in FAMILIES[kind].constructions:
                 add("family", ki, fi, count)
     for with_D in (False, True):
         add("identity", with_D, None, count_special)
@@ -1045,7 +784,7 @@ def run_task(task: tuple) -> tuple[dict, dict]:
         warnings.simplefilter("ignore")
         for i in range(start, stop):
             if what == "family":
-                kind, fam = KINDS[a], FAMILIES[b]
+                kind, fam = KINDS[a], CONSTRUCTIONS[b]
                 case = _draw(a, b, i, lambda src: draw_case(src, kind, fam))
                 if case is None:
                     dist["rejected draws"] += 1
@@ -1079,8 +818,8 @@ def merge(todo, parts) -> tuple["Tally", dict]:
     (Tally, dict)
     """
     tally = Tally()
-    dists = {kind: {fam: {"drawn": 0, "rejected draws": 0} for fam in FAMILIES
-                    if not (fam == "lmi-gamma" and kind != "lipschitz")} for kind in KINDS}
+    dists = {kind: {fam: {"drawn": 0, "rejected draws": 0} for fam in CONSTRUCTIONS
+                    if fam in FAMILIES[kind].constructions} for kind in KINDS}
     for task, (claims, dist) in zip(todo, parts):
         for cid, c in claims.items():
             m = tally.claims.setdefault(cid, dict(id=cid, statement=c["statement"], tried=0, agreed=0, undecided=0,
@@ -1091,7 +830,7 @@ def merge(todo, parts) -> tuple["Tally", dict]:
             if cand is not None and (old is None or cand["size"] < old["size"]):
                 m["counterexample"] = cand
         if task[0] == "family":
-            into = dists[KINDS[task[1]]][FAMILIES[task[2]]]
+            into = dists[KINDS[task[1]]][CONSTRUCTIONS[task[2]]]
             for k, v in dist.items():
                 into[k] = into.get(k, 0) + v
     return tally, dists

@@ -41,7 +41,7 @@ class DrawSource:
 
 @st.composite
 def cases(draw, kind: str, families=("planted",), transform=None):
-    """A ``replication.campaign.Case`` of KIND from one of ``families`` (drawn)."""
+    """A ``replication.families.Case`` of KIND from one of ``families`` (drawn)."""
     family = draw(st.sampled_from(families))
     return campaign.draw_case(DrawSource(draw), kind, family, transform)
 

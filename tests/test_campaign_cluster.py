@@ -8,6 +8,7 @@ import json
 import pytest
 
 from replication import campaign
+from replication.families import FAMILIES
 from replication.parallel import executor
 
 COUNT, COUNT_SPECIAL = 3, 4
@@ -35,7 +36,7 @@ def test_a_two_worker_local_cluster_gives_the_local_bytes(local):
 def test_the_cli_names_the_missing_extra_and_the_tasks_cover_every_draw(monkeypatch, capsys):
     todo = campaign.tasks(7, 5, chunk=3)
     fams = [t for t in todo if t[0] == "family"]
-    assert sum(t[4] - t[3] for t in fams) == 7 * (len(campaign.KINDS) * (len(campaign.FAMILIES) - 1) + 1)
+    assert sum(t[4] - t[3] for t in fams) == 7 * sum(len(FAMILIES[kind].constructions) for kind in campaign.KINDS)
     import builtins
 
     real_import = builtins.__import__

@@ -20,9 +20,10 @@ import scipy.linalg
 from hypothesis import assume, given, reject, settings
 from hypothesis import strategies as st
 
-from replication import direct, planted
+from replication import direct
 from replication.domain import Domain, sample_system
 from replication.errors import InvalidSystem, NotCertified, ObserverDoesNotExist
+from replication.families import darouach, descriptor, lipschitz, unknown_input
 from replication.observers import SPECS, core
 from strategies import int_matrices
 from test_cli import run, write
@@ -49,20 +50,20 @@ def planted_discrete(draw, kind: str):
                   B=draw(int_matrices(3, 1, -2, 2)))
     try:
         if kind == "darouach":  # r~ = 0, p = 1: N = N22
-            pl = planted.linear_from_blocks(Eg=draw(int_matrices(1, 2, -2, 2)), **common)
+            pl = darouach.from_blocks(Eg=draw(int_matrices(1, 2, -2, 2)), **common)
         elif kind == "unknown-input":
-            pl = planted.unknown_input_from_blocks(Eg=draw(int_matrices(2, 2, -2, 2)),
-                                                   D_rest=draw(int_matrices(2, 1, -2, 2)), **common)
+            pl = unknown_input.from_blocks(Eg=draw(int_matrices(2, 2, -2, 2)),
+                                          D_rest=draw(int_matrices(2, 1, -2, 2)), **common)
         elif kind == "lipschitz":
-            pl = planted.lipschitz_from_blocks(Eg=draw(int_matrices(2, 2, -2, 2)), gamma=1e-3, **common)
+            pl = lipschitz.from_blocks(Eg=draw(int_matrices(2, 2, -2, 2)), gamma=1e-3, **common)
         else:  # descriptor: n = 2 equations, N = 3 variables (q = 1), r = 2, p = 2
             E = np.hstack([np.eye(2), np.zeros((2, 1))])
             Cd, Ad_rest = draw(int_matrices(2, 3, -2, 2)), draw(int_matrices(1, 3, -2, 2)) / 4
             if hidden:  # omega_1 is neither measured nor felt by the other equation
                 Cd[:, 0], Ad_rest[:, 0] = 0.0, 0.0
-            pl = planted.descriptor_from_blocks(E, Cd, draw(int_matrices(2, 2, -2, 2)), draw(int_matrices(1, 1, -2, 2)) / 4,
-                                                _n22(draw), draw(int_matrices(1, 2, -2, 2)) / 4, Ad_rest,
-                                                draw(int_matrices(2, 1, -2, 2)))
+            pl = descriptor.from_blocks(E, Cd, draw(int_matrices(2, 2, -2, 2)), draw(int_matrices(1, 1, -2, 2)) / 4,
+                                        _n22(draw), draw(int_matrices(1, 2, -2, 2)) / 4, Ad_rest,
+                                        draw(int_matrices(2, 1, -2, 2)))
     except (ValueError, InvalidSystem):
         reject()
     return pl
@@ -126,9 +127,9 @@ def test_discrete_refusal_names_schur_and_the_unit_disk():
     moves it), Hurwitz, so continuous time designs it, and outside the unit disk, so the same
     matrices read in discrete time are refused by the detectability on |z| >= 1."""
     C = np.hstack([np.zeros((2, 1)), np.eye(2)])
-    s = planted.unknown_input_from_blocks(C=C, Eg=np.array([[1.0, 0], [0, 0]]), N22=[[-1.5]], J2=np.zeros((1, 2)),
-                                          A_rest=np.array([[0, 1, 0], [0, 0, 1.0]]) / 4, D_rest=np.ones((2, 1)),
-                                          B=np.ones((3, 1))).system
+    s = unknown_input.from_blocks(C=C, Eg=np.array([[1.0, 0], [0, 0]]), N22=[[-1.5]], J2=np.zeros((1, 2)),
+                                  A_rest=np.array([[0, 1, 0], [0, 0, 1.0]]) / 4, D_rest=np.ones((2, 1)),
+                                  B=np.ones((3, 1))).system
     sol = direct.unknown_input_direct(s, 1)
     assert not any(np.max(np.abs(B)) > 1e-9 * sol.scale for B in sol.N22_directions)  # fixed
     d = core.design(SPECS["unknown-input"], s)

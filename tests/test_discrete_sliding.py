@@ -7,9 +7,10 @@ import pytest
 from hypothesis import assume, given, reject
 from hypothesis import strategies as st
 
-from replication import direct, planted
+from replication import direct
 from replication.domain import CONTINUOUS, Domain, sample_system
 from replication.errors import InvalidSystem, ObserverDoesNotExist
+from replication.families import unknown_input
 from replication.observers import SPECS, discrete
 from replication.simulate.discrete_sliding import (ReachingLaw, ell1_gain, error_injection, quasi_sliding_band,
                                                    reaching_steps, simulate_error, ultimate_bound)
@@ -128,14 +129,14 @@ def test_the_injection_realises_the_law_on_e_y(N, ey, e1a, e1b):
 @st.composite
 def planted_unknown_input(draw):
     """A planted system (4.1) with r̃ = 1, p = 2 and a scalar planted N22 = k/4 (inside or
-    outside the unit disk), integer blocks (``planted.unknown_input_from_blocks``)."""
+    outside the unit disk), integer blocks (``replication.families.unknown_input.from_blocks``)."""
     n22 = draw(st.integers(-6, 6)) / 4
     C = np.hstack([np.zeros((2, 1)), np.eye(2)])  # x1 (the planted P2 = [1 0 0]) is not measured
     blocks = dict(C=C, Eg=draw(int_matrices(2, 2, -2, 2)), N22=[[n22]], J2=draw(int_matrices(1, 2, -2, 2)) / 4,
                   A_rest=draw(int_matrices(2, 3, -2, 2)) / 4, D_rest=draw(int_matrices(2, 1, -2, 2)),
                   B=draw(int_matrices(3, 1, -2, 2)))
     try:
-        return planted.unknown_input_from_blocks(**blocks)
+        return unknown_input.from_blocks(**blocks)
     except (ValueError, InvalidSystem):
         reject()
 

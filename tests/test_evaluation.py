@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from replication import evaluation as ev
-from replication import planted
+from replication.families import FAMILIES
 from replication.errors import ObserverDoesNotExist
 from replication.observers import uio
 from replication.simulate.sampled_data import euler_divergence_step
@@ -26,7 +26,7 @@ def test_uio_error_is_the_flow_of_F_whatever_the_unknown_input():
     """ζ' = F ζ + T B u + K y, x̂ = ζ + H y on a plant with a step unknown input: e = x − x̂ must be
     exp(F t) e(0) exactly (oracle: the joint linear system propagated by expm)."""
     rng = np.random.default_rng(3)
-    pl = planted.unknown_input(rng, 4, 2, 2, 1)
+    pl = FAMILIES["unknown-input"].sized(rng, 4, 2, 2, 1)
     s = pl.system
     o = uio.design(s.A, s.B, s.C, s.D, poles=[-1.0, -1.5, -2.0, -2.5])
     assert max(o.residuals().values()) < 1e-9

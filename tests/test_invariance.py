@@ -20,6 +20,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from replication import campaign
+from replication.families import FAMILIES
 from strategies import DrawSource, cases
 from test_cli_fuzz import run_file, system_json
 
@@ -83,7 +84,7 @@ def _answer(tmp_path, kind, sysj) -> int:
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_equivalent_systems_never_get_opposite_answers(tmp_path, kind):
-    families = ("planted", "hidden-input", "hidden-mode") + (("lmi-gamma",) if kind == "lipschitz" else ())
+    families = ("planted", "hidden-input", "hidden-mode") + tuple(FAMILIES[kind].extra_constructions)
     stats = collections.Counter()
 
     @settings(max_examples=12, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])

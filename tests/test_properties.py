@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 from replication import campaign
 from replication.conditions import Form, Role
 from replication.errors import NotCertified, NumericallyUnreliable, ObserverDoesNotExist
+from replication.families import FAMILIES
 from replication.observers import SPECS, core
 from replication.observers.backends import FloatOps
 from replication.systems import DescriptorSystem, LinearSystem, LipschitzSystem, NeutralSystem, UnknownInputSystem
@@ -169,7 +170,7 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
         eig = n22_spectrum(d)
         assert np.all(eig.real < 0)
         assert campaign.multiset_contains(np.linalg.eigvals(case.planted_N22), d.fixed_modes)
-        ind = campaign.independent_detectability(campaign.direct_solution(s, d.r_tilde), d.r_tilde)
+        ind = campaign.independent_detectability(FAMILIES[kind].direct(s, d.r_tilde), d.r_tilde)
         assert ind["exists"]
         if kind != "lipschitz":  # the LMI strategy does not report fixed modes (d.fixed_modes is empty)
             assert ind["fixed"] == len(d.fixed_modes), (ind, d.fixed_modes)
@@ -213,7 +214,7 @@ def test_a_violated_condition_is_refused_naming_it(kind):
     (``exc.condition.decides and not exc.condition.holds``), and the direct oracle agrees that
     no solution, or no Hurwitz N22, exists."""
     spec = SPECS[kind]
-    families = ("hidden-input", "hidden-mode") + (("lmi-gamma",) if kind == "lipschitz" else ())
+    families = ("hidden-input", "hidden-mode") + tuple(FAMILIES[kind].extra_constructions)
     stats = collections.Counter()
 
     def prop(case, data):
@@ -223,7 +224,7 @@ def test_a_violated_condition_is_refused_naming_it(kind):
         c = info.value.condition
         assert c.decides and not c.holds and c.role is ROLE[case.family], (case.family, c.one_line())
         assert c.label == spec.deciding_labels[c.role]
-        ds = campaign.direct_solution(case.system, case.r_tilde)
+        ds = FAMILIES[case.kind].direct(case.system, case.r_tilde)
         if case.family == "hidden-input":
             assert not ds.solvable
         elif case.family == "hidden-mode":
@@ -252,7 +253,7 @@ def test_every_iff_against_the_direct_solution(kind):
 
     def prop(case, data):
         s, rt = case.system, case.r_tilde
-        ds = campaign.direct_solution(s, rt)
+        ds = FAMILIES[kind].direct(s, rt)
         ind = campaign.independent_detectability(ds, rt)
         conds = core.conditions(spec, s)
         by_label = {c.label: c for c in conds}

@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from replication import campaign, linalg
 from replication.errors import InvalidSystem, NotCertified, NumericallyUnreliable, ObserverDoesNotExist
+from replication.families import FAMILIES
 from replication.observers import SPECS, core, darouach, lipschitz, unknown_input
 from replication.observers import descriptor_corollaries as cor
 from replication.observers.partition import partition_L
@@ -209,7 +210,7 @@ def test_chapter6_corollaries_as_printed_and_as_corrected():
         s = campaign.draw_unknown_input_form(DrawSource(data.draw), case_no, deficient)
         part = partition_L(s.L, s.C)
         rt = part.r_tilde
-        ds = campaign.direct_solution(s.with_L(part.Q @ s.L), rt)  # the oracle needs L in the form (6.9)
+        ds = FAMILIES["descriptor"].direct(s.with_L(part.Q @ s.L), rt)  # the oracle needs L in the form (6.9)
         ind = campaign.independent_detectability(ds, rt)
         assume(ind["reliable"])
         exists = ind["exists"]
@@ -324,7 +325,7 @@ def test_the_lipschitz_design_reports_no_fixed_modes_even_when_there_are():
     s = LipschitzSystem.from_matrices([[-2.0, 0], [0, -1.0]], [[1], [0]], [[1.0, 0]], np.eye(2), 0.01)
     d = lipschitz.design(s)
     assert d.fixed_modes == ()
-    ind = campaign.independent_detectability(campaign.direct_solution(s, d.r_tilde), d.r_tilde)
+    ind = campaign.independent_detectability(FAMILIES["lipschitz"].direct(s, d.r_tilde), d.r_tilde)
     assert ind["fixed"] == 1 and abs(ind["fixed_modes"][0] + 1) < 1e-9
     assert np.any(np.abs(d.n22_eigenvalues + 1) < 1e-9)
 
