@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["draw_hurwitz", "output_matrix", "full_rank_rows", "functional_gain", "state_rows", "coefficients", "ode_blocks",
-           "implicit_relation",
-           "draw_unstable_block", "draw_axis_block", "blockdiag"]
+__all__ = ["draw_hurwitz", "output_matrix", "full_rank_rows", "functional_gain", "state_rows", "coefficients",
+           "ode_blocks", "implicit_relation", "draw_unstable_block", "draw_axis_block", "blockdiag"]
 
 
 def draw_hurwitz(src, k: int) -> np.ndarray:
