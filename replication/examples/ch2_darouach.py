@@ -13,12 +13,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import direct, random_systems
+from .. import random_systems
 from ..claims import Recomputed
+from ..conditions import Role
+from ..families import FAMILIES
 from ..formatting import fmt_matrix, fmt_num
 from ..observers import darouach
 from ..systems import LinearSystem
 from ._common import Assumption, campaign_line
+from ._iff import TheoremConditions, theorem_record
 
 __all__ = ["EXAMPLE", "POLE", "ASSUMPTIONS", "example_system", "hand_family_residual", "example_claims",
            "lemma_campaign", "lemma_claims", "closed_loop_claim"]
@@ -65,7 +68,8 @@ def lemma_campaign(seed: int = SEED, count: int = COUNT) -> dict:
     """Lemma 1 on random systems: printed (2.36)/(2.37) vs the deciding forms (2.41),
     (2.38)-(2.39) and the direct solution of (2.14a), (2.14c)."""
     rng = np.random.default_rng(seed)
-    tally = {"systems": 0, "(2.36) holds": 0, "(2.37) holds": 0}
+    c1, c2 = (darouach.SPEC.thesis_labels[role] for role in (Role.SOLVABILITY, Role.DETECTABILITY))
+    tally = {"systems": 0, f"{c1} holds": 0, f"{c2} holds": 0}
     bad = {"solv": [], "det": [], "iff": []}
     while tally["systems"] < count:
         n = int(rng.integers(2, 5))
@@ -75,16 +79,15 @@ def lemma_campaign(seed: int = SEED, count: int = COUNT) -> dict:
             continue
         s = LinearSystem.from_matrices(s.A, s.B, s.C, s.L)
         tally["systems"] += 1
-        c = {x.label: x.holds for x in darouach.conditions(s)}
-        dd = direct.linear_direct(s)
-        tally["(2.36) holds"] += c["(2.36)"]
-        tally["(2.37) holds"] += c["(2.37)"]
-        if c["(2.36)"] != c["(2.41)"] or c["(2.36)"] != dd.solvable:
+        named = TheoremConditions.of(darouach.SPEC, s)
+        rec = theorem_record(named, FAMILIES[darouach.SPEC.kind].direct(s, 0), 0)  # no sliding part: r~ = 0
+        tally[f"{c1} holds"] += named.printed(Role.SOLVABILITY).holds
+        tally[f"{c2} holds"] += named.printed(Role.DETECTABILITY).holds
+        if not rec["solvability"]:
             bad["solv"].append(s)
-        if c["(2.36)"] and c["(2.37)"] != c["(2.38)-(2.39)"]:
+        if rec["detectability"] is False:
             bad["det"].append(s)
-        hur = dd.hurwitz_n22_exists(0)
-        if hur is not None and (c["(2.36)"] and c["(2.37)"]) != hur:
+        if rec["iff"] is False:
             bad["iff"].append(s)
     return dict(tally=tally, bad=bad)
 

@@ -12,6 +12,8 @@ import sympy as sp
 
 from .. import direct, random_systems
 from ..claims import ChoiceCheck, Recomputed, printed_matrix
+from ..conditions import Role
+from ..families import FAMILIES
 from ..formatting import fmt_num
 from ..tolerances import ROOT_TOL
 from ..observers import neutral
@@ -21,6 +23,7 @@ from ..systems import NeutralSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim as shared_cond_claim,
                       error_simulation, exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, n_block_claims,
                       p_rank_finding, sliding_claims)
+from ._iff import TheoremConditions, theorem_record
 
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
@@ -109,8 +112,9 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
     """Theorem 2 on random systems: printed (3.24)/(3.25) vs reduced (3.41)/(3.51) vs a
     direct vectorized solution of (3.16)–(3.19) (``replication.direct``)."""
     rng = np.random.default_rng(seed)
-    tally = {"systems": 0, "(3.24) holds": 0, "(3.24) fails": 0, "(3.25) holds (given (3.24))": 0,
-             "(3.25) fails (given (3.24))": 0}
+    c1, c2 = (neutral.SPEC.thesis_labels[role] for role in (Role.SOLVABILITY, Role.DETECTABILITY))
+    tally = {"systems": 0, f"{c1} holds": 0, f"{c1} fails": 0, f"{c2} holds (given {c1})": 0,
+             f"{c2} fails (given {c1})": 0}
     bad = {"equiv_1": [], "equiv_2": [], "iff": []}
     while tally["systems"] < count:
         n = int(rng.integers(2, 4))
@@ -121,17 +125,17 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
         if sysr is None:
             continue
         tally["systems"] += 1
-        c = {x.label: x.holds for x in neutral.conditions(sysr)}
-        d = direct.neutral_direct(sysr, rt)
-        tally["(3.24) holds" if c["(3.24)"] else "(3.24) fails"] += 1
-        if c["(3.24)"] != c["(3.41)"] or c["(3.24)"] != d.solvable:
+        named = TheoremConditions.of(neutral.SPEC, sysr)
+        rec = theorem_record(named, FAMILIES[neutral.SPEC.kind].direct(sysr, rt), rt)
+        solvable = named.printed(Role.SOLVABILITY).holds
+        tally[f"{c1} holds" if solvable else f"{c1} fails"] += 1
+        if not rec["solvability"]:
             bad["equiv_1"].append(sysr)
-        if c["(3.24)"]:
-            tally["(3.25) holds (given (3.24))" if c["(3.25)"] else "(3.25) fails (given (3.24))"] += 1
-            if c["(3.25)"] != c["(3.51)"]:
+        if solvable:
+            tally[f"{c2} {'holds' if named.printed(Role.DETECTABILITY).holds else 'fails'} (given {c1})"] += 1
+            if not rec["detectability"]:
                 bad["equiv_2"].append(sysr)
-        hur = d.hurwitz_n22_exists(rt)
-        if hur is not None and (c["(3.24)"] and c["(3.25)"]) != hur:
+        if rec["iff"] is False:
             bad["iff"].append(sysr)
     return dict(tally=tally, bad=bad)
 

@@ -11,15 +11,18 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from .. import direct, linalg, random_systems
+from .. import linalg, random_systems
 from ..claims import Recomputed
 from ..claims.readings import READINGS
+from ..conditions import Role
+from ..families import FAMILIES
 from ..formatting import fmt_matrix
 from ..observers import unknown_input
 from ..observers.partition import partition_L
 from ..tolerances import DIRECT_RTOL
 from ..systems import UnknownInputSystem
 from ._common import campaign_line
+from ._iff import TheoremConditions
 
 __all__ = ["theorem_campaign", "theorem_claims", "special_case_claims", "model_claims"]
 
@@ -46,41 +49,45 @@ def theorem_campaign(seed: int = SEED, count: int = COUNT) -> dict:
     """Theorem 2 and 3 on random systems (4.1): printed (4.45), (4.48) against the
     deciding forms (4.41), (4.43b) and the direct solution of (4.17), (4.19)."""
     rng = np.random.default_rng(seed)
-    tally = {"systems": 0, "(4.45) holds": 0, "(4.45) fails": 0, "p - r~ = 1": 0}
+    c1 = unknown_input.SPEC.thesis_labels[Role.SOLVABILITY]
+    tally = {"systems": 0, f"{c1} holds": 0, f"{c1} fails": 0, "p - r~ = 1": 0}
     bad = {k: [] for k in ("first_rows", "equiv_2", "equiv_3", "thm2", "thm3", "n22", "thm3_any", "n22_any")}
     while tally["systems"] < count:
         s, rt = _draw(rng)
         if s is None:
             continue
         tally["systems"] += 1
-        c = {x.label: x for x in unknown_input.conditions(s)}
-        d = direct.unknown_input_direct(s, rt)
-        tally["(4.45) holds" if c["(4.45)"].holds else "(4.45) fails"] += 1
+        named = TheoremConditions.of(unknown_input.SPEC, s)
+        d = FAMILIES[unknown_input.SPEC.kind].direct(s, rt)
+        tally[f"{c1} {'holds' if named.printed(Role.SOLVABILITY).holds else 'fails'}"] += 1
         tally["p - r~ = 1"] += s.p - rt == 1
-        _check_pair(s, rt, c, d, bad)
+        _check_pair(s, rt, named, d, bad)
     return dict(tally=tally, bad=bad)
 
 
-def _check_pair(s, rt, c, d, bad) -> None:
-    if c["(4.45)"].holds != c["(4.41)"].holds:
+def _check_pair(s, rt, named, d, bad) -> None:
+    """Theorems 2 and 3 ((4.45), (4.48)) against their deciding forms ((4.41), (4.43b)) and the oracle."""
+    solvable = named.printed(Role.SOLVABILITY).holds
+    thm3, detectable = named.printed(Role.DETECTABILITY).holds, named.deciding(Role.DETECTABILITY).holds
+    if solvable != named.deciding(Role.SOLVABILITY).holds:
         bad["equiv_2"].append(s)
-    if c["(4.45)"].holds != d.solvable:
+    if solvable != d.solvable:
         bad["thm2"].append(s)
     if _first_rows_fail(s):
         bad["first_rows"].append(s)
-    if c["(4.45)"].holds and c["(4.48)"].holds != c["(4.43b)"].holds:
+    if solvable and thm3 != detectable:
         bad["equiv_3"].append(s)
     hur = d.hurwitz_n22_exists(rt)
-    if hur is not None and c["(4.45)"].holds:
-        if c["(4.48)"].holds != hur:
+    if hur is not None and solvable:
+        if thm3 != hur:
             bad["thm3"].append(s)
-        if c["(4.43b)"].holds != hur:
+        if detectable != hur:
             bad["n22"].append(s)
         unstable = unstable_member(d, rt)  # read literally, "N22 is Hurwitz" must hold for every solution
         if unstable is not None:
-            if c["(4.48)"].holds:
+            if thm3:
                 bad["thm3_any"].append((s, unstable))
-            if c["(4.43b)"].holds:
+            if detectable:
                 bad["n22_any"].append((s, unstable))
 
 
@@ -113,15 +120,19 @@ def theorem_claims(camp: dict) -> dict[str, Recomputed]:
     t, b = camp["tally"], camp["bad"]
     line = campaign_line(t)
     out = _theorem_claims(t, b, line)
-    for cid, cond, key in (("ch4.thm3_iff", "(4.48)", "thm3_any"), ("ch4.n22_iff_detectable", "(4.43b)", "n22_any")):
-        out[cid] = Recomputed.by_reading({N22_SOME: out[cid], N22_ANY: _literal_n22(b[key], cond, t)})
+    spec = unknown_input.SPEC
+    for cid, cond, what, key in (
+            ("ch4.thm3_iff", spec.thesis_labels[Role.DETECTABILITY], None, "thm3_any"),
+            ("ch4.n22_iff_detectable", spec.deciding_labels[Role.DETECTABILITY], "the detectability of (F22, G2)",
+             "n22_any")):
+        out[cid] = Recomputed.by_reading({N22_SOME: out[cid], N22_ANY: _literal_n22(b[key], cond, t, what or cond)})
     return out
 
 
-def _literal_n22(witnesses, cond: str, tally) -> Recomputed:
+def _literal_n22(witnesses, cond: str, tally, what: str) -> Recomputed:
     """'N22 is Hurwitz iff <cond>' read literally (for whichever solution, i.e. Z2): a system where
-    <cond> holds and a solution of Theorem 1's equations has a non-Hurwitz N22 refutes it."""
-    what = "the detectability of (F22, G2)" if cond == "(4.43b)" else cond
+    <cond> holds and a solution of Theorem 1's equations has a non-Hurwitz N22 refutes it; ``what``
+    names <cond> in the display."""
     if not witnesses:
         return Recomputed(True, display=f"no system where {what} holds has a solution with a non-Hurwitz N22")
     s, n22 = min(witnesses, key=lambda w: (w[0].n, w[0].p))
@@ -227,8 +238,9 @@ def utkin_reduction_claim(rng) -> Recomputed:
                if linalg.detectability(s.A, s.C).detectable and s.r < s.n]
     bad = []
     for s in systems:
-        c = {x.label: x.holds for x in unknown_input.conditions(s)}
-        d = unknown_input.design(s) if c["(4.41)"] and c["(4.43b)"] else None
+        named = TheoremConditions.of(unknown_input.SPEC, s)
+        exists = named.deciding(Role.SOLVABILITY).holds and named.deciding(Role.DETECTABILITY).holds
+        d = unknown_input.design(s) if exists else None
         r = s.r
         pl = linalg.place_output_injection(s.A[r:, r:], s.A[:r, r:])
         if d is None or not _same_modes(d.fixed_modes, pl.fixed_modes):

@@ -8,6 +8,8 @@ from scipy.integrate import solve_ivp
 
 from .. import direct, random_systems
 from ..claims import Recomputed
+from ..conditions import Form, Role
+from ..families import FAMILIES
 from ..formatting import fmt_complex, fmt_exact, fmt_num
 from ..tolerances import ODE_ATOL, ODE_RTOL, SAME_VALUE_TOL
 from ..errors import InvalidSystem
@@ -18,6 +20,7 @@ from ..systems import DescriptorSystem
 from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond_claim, error_simulation,
                       exact_agreement_finding, fmt_matrix, free_choice_dependencies, matrix_claim, n_block_claims,
                       p_rank_finding, sliding_claims)
+from ._iff import TheoremConditions, theorem_record
 
 #: §6.4: A, B, C, E, L as printed
 DATA = dict(
@@ -82,6 +85,7 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
     """Theorem 2 on random descriptor systems: printed (6.23), (6.24), (6.48) against
     the solvability / detectability the algorithm needs and a direct vectorized solution."""
     rng = np.random.default_rng(seed)
+    S, D = Role.SOLVABILITY, Role.DETECTABILITY
     tally = {"systems": 0, "observer exists": 0, "no observer": 0}
     bad = {"equiv_1": [], "equiv_1_derived": [], "equiv_2": [], "equiv_2_corrected": [], "iff": [], "iff_literal": []}
     while tally["systems"] < count:
@@ -94,23 +98,24 @@ def theorem_campaign(seed=CAMPAIGN_SEED, count=CAMPAIGN_SIZE) -> dict:
         if s is None:
             continue
         tally["systems"] += 1
-        c = {x.label: x.holds for x in descriptor.conditions(s)}
-        dd = direct.descriptor_direct(s, rt)
-        exists = c["(6.48)"] and c["(6.52)"]
+        named = TheoremConditions.of(descriptor.SPEC, s)
+        dd = FAMILIES[descriptor.SPEC.kind].direct(s, rt)
+        rec = theorem_record(named, dd, rt)
+        solvable, detectable = named.printed(S).holds, named.printed(D).holds  # (6.23), (6.24)
+        exists = named.deciding(S).holds and named.deciding(D).holds
         tally["observer exists" if exists else "no observer"] += 1
-        if c["(6.23)"] != c["(6.48) as printed"]:
+        if solvable != named.other(S, Form.PRINTED).holds:  # (6.48) as printed
             bad["equiv_1"].append(s)
-        if c["(6.23)"] != c["(6.48)"] or c["(6.23)"] != dd.solvable:
+        if not rec["solvability"]:
             bad["equiv_1_derived"].append(s)
-        if c["(6.23)"]:
-            if c["(6.24)"] != c["(6.52)"]:
+        if solvable:
+            if not rec["detectability"]:
                 bad["equiv_2"].append(s)
-            if c["(6.24) corrected"] != c["(6.52)"]:
+            if named.other(D, Form.CORRECTED).holds != named.deciding(D).holds:
                 bad["equiv_2_corrected"].append(s)
-        if (c["(6.23)"] and c["(6.24)"]) != dd.solvable:  # Theorem 2 as printed: solvability only
+        if (solvable and detectable) != dd.solvable:  # Theorem 2 as printed: solvability only
             bad["iff_literal"].append(s)
-        hur = dd.hurwitz_n22_exists(rt)
-        if hur is not None and (c["(6.23)"] and c["(6.24)"]) != hur:
+        if rec["iff"] is False:
             bad["iff"].append(s)
     return dict(tally=tally, bad=bad)
 
@@ -119,6 +124,7 @@ def corollary_campaign(case: int, seed=CAMPAIGN_SEED, count=120) -> dict:
     """A special case of §6.3 on random systems (6.1): printed corollary vs existence
     (solvability (6.48) and detectability (6.52)) vs the corrected statement."""
     rng = np.random.default_rng([seed, case])
+    S, D = Role.SOLVABILITY, Role.DETECTABILITY
     tally = {"systems": 0, "observer exists": 0, "no observer": 0}
     bad_printed, bad_corrected = [], []
     while tally["systems"] < count:
@@ -129,8 +135,8 @@ def corollary_campaign(case: int, seed=CAMPAIGN_SEED, count=120) -> dict:
         if s is None:
             continue
         tally["systems"] += 1
-        c = {x.label: x.holds for x in descriptor.conditions(s)}
-        exists = c["(6.48)"] and c["(6.52)"]
+        named = TheoremConditions.of(descriptor.SPEC, s)
+        exists = named.deciding(S).holds and named.deciding(D).holds
         tally["observer exists" if exists else "no observer"] += 1
         printed = {1: cor.corollary1_printed, 2: cor.corollary2_printed, 3: cor.corollary3_printed}[case](s)
         if all(x.holds for x in printed) != exists:
@@ -241,14 +247,15 @@ def theorem_claims(conds) -> dict[str, Recomputed]:
     camp = theorem_campaign()
     tl = campaign_line(camp["tally"])
     b = camp["bad"]
-    c648 = conds["(6.48) as printed"]
+    named = TheoremConditions(descriptor.SPEC, tuple(conds.values()))
+    c623, c648 = named.printed(Role.SOLVABILITY), named.other(Role.SOLVABILITY, Form.PRINTED)  # (6.23), (6.48) as printed
     rc["ch6.equiv_6_23_6_48"] = Recomputed(
-        conds["(6.23)"].holds == c648.holds and not b["equiv_1"],
-        display=f"§6.4: (6.23) {'holds' if conds['(6.23)'].holds else 'fails'}, (6.48) as printed "
+        c623.holds == c648.holds and not b["equiv_1"],
+        display=f"§6.4: (6.23) {'holds' if c623.holds else 'fails'}, (6.48) as printed "
                 f"{'holds' if c648.holds else 'fails'} (rank {c648.lhs_rank} vs {c648.rhs_rank}); random systems: "
                 f"{len(b['equiv_1'])} disagreements",
         counterexample=("the thesis' own §6.4 system: (6.23) holds, (6.48) as printed fails"
-                        if conds["(6.23)"].holds != c648.holds else (fmt_system(b["equiv_1"][0]) if b["equiv_1"] else None)),
+                        if c623.holds != c648.holds else (fmt_system(b["equiv_1"][0]) if b["equiv_1"] else None)),
         note=("(6.48) as printed has a row [L2 0] in its left-hand side, which the rank test of the line before it "
               "(Rank [Psi2; Sigma] = Rank Sigma) does not have. In that form the equivalence holds: "
               f"{len(b['equiv_1_derived'])} disagreement(s) between (6.23), Rank [Psi2; Sigma] = Rank Sigma and a "
@@ -381,19 +388,21 @@ FIGURES = [
 def _describe_cex(s: DescriptorSystem) -> str:
     """A counterexample with its matrices and, where the exact design applies, the exact
     F22 and G2 (G2 = 0 means N22 = F22 for every Z2)."""
-    c = {x.label: x for x in descriptor.conditions(s, exact=True)}
-    text = (f"{fmt_system(s)}: (6.23) {'holds' if c['(6.23)'].holds else 'fails'}, (6.24) as printed "
-            f"{'holds' if c['(6.24)'].holds else 'fails'}"
-            + (" (exactly)" if c["(6.24)"].exact_holds else "")
-            + f", (6.52) {'holds' if c['(6.52)'].holds else 'fails'}")
+    named = TheoremConditions.of(descriptor.SPEC, s, exact=True)
+    c623, c624 = named.printed(Role.SOLVABILITY), named.printed(Role.DETECTABILITY)
+    c652 = named.deciding(Role.DETECTABILITY)
+    text = (f"{fmt_system(s)}: {c623.label} {'holds' if c623.holds else 'fails'}, {c624.label} as printed "
+            f"{'holds' if c624.holds else 'fails'}"
+            + (" (exactly)" if c624.exact_holds else "")
+            + f", {c652.label} {'holds' if c652.holds else 'fails'}")
     try:
         ex = descriptor.exact_design(s)
     except (InvalidSystem, ValueError):
-        return text + f" ({c['(6.52)'].detail})"
+        return text + f" ({c652.detail})"
     g2_zero = all(x == 0 for x in ex["G2"])
     f22 = fmt_exact(ex["F22"])
     return text + (f": exactly F22 = {f22} and G2 = 0, so N22 = F22 for every Z2" if g2_zero
-                   else f": exactly F22 = {f22}, G2 = {fmt_exact(ex['G2'].T)}^T ({c['(6.52)'].detail})")
+                   else f": exactly F22 = {f22}, G2 = {fmt_exact(ex['G2'].T)}^T ({c652.detail})")
 
 
 def standing_counterexample() -> dict:
@@ -414,14 +423,15 @@ def standing_counterexample() -> dict:
     unique = not dd.null.size or all(np.max(np.abs(dd.direction(i)["N"])) < SAME_VALUE_TOL * dd.scale for i in range(dd.null.shape[0]))
     return dict(system=s, standing=standing, text=_describe_cex(s),
                 N_direct=(N_exact if unique else "not unique"), direct_hurwitz=dd.hurwitz_n22_exists(rt),
-                conds={c.label: c for c in descriptor.conditions(s, exact=True)})
+                conds=TheoremConditions.of(descriptor.SPEC, s, exact=True))
 
 
 def _standing_checks(std: dict) -> tuple[str, ...]:
     """The two computations behind the counterexample of the printed Theorem 2 (they must agree)."""
     c = std["conds"]
-    sigma = bool(c["(6.23)"].holds and c["(6.24)"].holds and c["(6.24)"].exact_holds and not c["(6.52)"].holds
-                 and c["(6.52)"].exact_holds is not True)
+    c624, c652 = c.printed(Role.DETECTABILITY), c.deciding(Role.DETECTABILITY)
+    sigma = bool(c.printed(Role.SOLVABILITY).holds and c624.holds and c624.exact_holds and not c652.holds
+                 and c652.exact_holds is not True)
     if not (sigma and std["direct_hurwitz"] is False):
         return ()
     return ("(6.23), (6.24) as printed and (6.52) decided on Σ in floating point and in exact rationals (sympy; "
