@@ -21,7 +21,7 @@ import numpy as np
 
 from .systems import DescriptorSystem, NeutralSystem
 
-__all__ = ["Planted", "hurwitz_block", "free_rows", "as_matrix", "check_partition", "observer_rows", "normal_blocks",
+__all__ = ["Planted", "hurwitz_block", "free_rows", "implicit_observer_blocks", "as_matrix", "check_partition", "observer_rows", "normal_blocks",
            "augmented", "with_hidden_input", "with_hidden_mode", "shear_product", "transformed"]
 
 
@@ -73,6 +73,35 @@ def free_rows(rng, P2, cols):
     """
     Pp = np.linalg.pinv(P2)
     return (np.eye(P2.shape[1]) - Pp @ P2) @ rng.standard_normal((P2.shape[1], cols))
+
+
+def implicit_observer_blocks(rng: np.random.Generator, E: np.ndarray, r: int, p: int, r_tilde: int) -> dict:
+    """The standard normal blocks of an implicit construction ((3.1), (6.2)) given E: C, P2, M,
+    N21, N22 (Hurwitz), T2 drawn, then P1 = 0, N12 = 0, T1 = −N11 M1, L = [M1 C; P2 E + M2 C]
+    and A = P2⁺(N21 L1 + N22 L2 + T2 C) + (I − P2⁺P2) Y, which solve (3.16)/(6.16) and
+    (3.19)/(6.18) with T = J − N M.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+    E : (n, N) ndarray
+    r, p, r_tilde : int
+
+    Returns
+    -------
+    dict
+        C, P2, P2_pinv, L, N22, A.
+    """
+    k = p - r_tilde
+    C = rng.standard_normal((r, E.shape[1]))
+    P2 = rng.standard_normal((k, E.shape[0]))
+    M = rng.standard_normal((p, r))
+    L1 = M[:r_tilde] @ C
+    L2 = P2 @ E + M[r_tilde:] @ C
+    N21, N22, T2 = rng.standard_normal((k, r_tilde)), hurwitz_block(rng, k), rng.standard_normal((k, r))
+    Pp = np.linalg.pinv(P2)
+    A = Pp @ (N21 @ L1 + N22 @ L2 + T2 @ C) + free_rows(rng, P2, E.shape[1])
+    return dict(C=C, P2=P2, P2_pinv=Pp, L=np.vstack([L1, L2]), N22=N22, A=A)
 
 
 # ------------------------------------------------------------------------------------------

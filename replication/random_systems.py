@@ -13,6 +13,8 @@ from . import linalg
 from .errors import InvalidSystem
 from .systems import DescriptorSystem, NeutralSystem
 
+__all__ = ["full_row_rank", "functional", "neutral", "descriptor", "unknown_input", "unknown_input_system"]
+
 
 def _ints(rng: np.random.Generator, shape, lo=-2, hi=2, zero_p=0.4) -> np.ndarray:
     a = rng.integers(lo, hi + 1, size=shape).astype(float)

@@ -28,6 +28,7 @@ from hypothesis import strategies as st
 
 from replication import campaign
 from replication.__main__ import main
+from replication.families import FAMILIES
 from replication.observers import SPECS
 from replication.tolerances import POLE_RTOL, VERIFY_RTOL
 from strategies import cases
@@ -310,7 +311,7 @@ def test_valid_systems_never_exit_3_and_exit_0_only_with_a_consistent_answer(tmp
     @given(case=cases(kind, ("planted", "hidden-stable", "hidden-input", "hidden-mode", "axis", "near-axis")),
            cmd=st.sampled_from(["design", "conditions"]))
     def prop(case, cmd):
-        if kind == "lipschitz" and case.system.p == case.r_tilde:
+        if FAMILIES[kind].lmi and case.system.p == case.r_tilde:
             return  # exits 3: see test_properties_special.py::test_lipschitz_without_n22_is_designed
         sysj = system_json(case.system)
         rc, out, err = run_file(tmp_path, cmd, kind, dumps(sysj))

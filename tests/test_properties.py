@@ -132,7 +132,7 @@ def stratified(kind: str, families, prop, transform=None) -> None:
 def lipschitz_without_n22(case) -> bool:
     """KIND lipschitz with p − r̃ = 0 crashes (test_properties_special.py::
     test_lipschitz_without_n22_is_designed); the properties leave it to that test."""
-    return case.kind == "lipschitz" and case.system.p == case.r_tilde
+    return FAMILIES[case.kind].lmi and case.system.p == case.r_tilde
 
 
 def summary(title: str, stats: collections.Counter) -> None:
@@ -158,7 +158,7 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
         try:
             d = core.design(spec, s)
         except NotCertified as exc:  # only the LMI of Chapter 5 (sufficient) may fail for a planted system
-            assert kind == "lipschitz" and exc.condition.role is Role.LMI, str(exc)
+            assert FAMILIES[kind].lmi and exc.condition.role is Role.LMI, str(exc)
             stats["LMI infeasible"] += 1
             return
         except NumericallyUnreliable:  # a Jordan block of size >= 3 fails POLE_RTOL: a known bug, xfail
@@ -172,16 +172,16 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
         assert campaign.multiset_contains(np.linalg.eigvals(case.planted_N22), d.fixed_modes)
         ind = campaign.independent_detectability(FAMILIES[kind].direct(s, d.r_tilde), d.r_tilde)
         assert ind["exists"]
-        if kind != "lipschitz":  # the LMI strategy does not report fixed modes (d.fixed_modes is empty)
+        if not FAMILIES[kind].lmi:  # the LMI strategy does not report fixed modes (d.fixed_modes is empty)
             assert ind["fixed"] == len(d.fixed_modes), (ind, d.fixed_modes)
         k = s.p - d.r_tilde
-        fixed = ind["fixed"] if kind == "lipschitz" else len(d.fixed_modes)
+        fixed = ind["fixed"] if FAMILIES[kind].lmi else len(d.fixed_modes)
         movable = k - fixed
         stats.update(designs=1, k_ge_1=k >= 1, movable=movable >= 1, movable_ge_2=movable >= 2, fixed=fixed >= 1,
                      redundant=case.redundant, transformed=bool(case.transforms))
         stats[f"p-r~={k}"] += 1
         event(f"p - r~ = {k}, {movable} movable, {fixed} fixed")
-        if kind == "lipschitz" or k == 0:
+        if FAMILIES[kind].lmi or k == 0:
             return
         if defective(d.fixed_modes):
             stats["defective fixed modes: no request"] += 1
@@ -198,7 +198,7 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
     assert share(stats, "k_ge_1", "designs") >= MIN_SHARE["k_ge_1"]
     assert share(stats, "movable", "designs") >= MIN_SHARE["movable"]
     assert share(stats, "fixed", "designs") >= MIN_SHARE["fixed"]
-    if kind != "lipschitz":
+    if not FAMILIES[kind].lmi:
         assert share(stats, "poles", "designs") >= MIN_SHARE["poles"]
         assert share(stats, "complex_poles", "movable_ge_2") >= MIN_SHARE["complex_poles"]
 
@@ -304,7 +304,7 @@ def test_modes_on_or_near_the_axis_are_never_decided_silently(kind):
         except NumericallyUnreliable:
             outcome = "unreliable"
         except NotCertified as exc:  # the LMI (sufficient only) fails reliably: no design, no non-existence claim
-            assert kind == "lipschitz" and exc.condition.role is Role.LMI and exc.condition.reliable
+            assert FAMILIES[kind].lmi and exc.condition.role is Role.LMI and exc.condition.reliable
             outcome = "not certified (LMI)"
         except ObserverDoesNotExist as exc:
             c = exc.condition
@@ -351,7 +351,7 @@ def test_changes_of_basis_preserve_existence_and_the_n22_spectrum(kind):
         assume(not lipschitz_without_n22(case))
         stats.update(drawn=1)
         stats["+".join(case.transforms) or "none"] += 1
-        if kind == "lipschitz":  # the LMI is not invariant (f's Lipschitz constant changes): Condition A is
+        if FAMILIES[kind].lmi:  # the LMI is not invariant (f's Lipschitz constant changes): Condition A is
             before, after = (condition_a(core.conditions(spec, x)) for x in (case.base, case.system))
             assert before == after
             stats["exists" if after == (True, True) else "no observer"] += 1

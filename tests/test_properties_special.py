@@ -84,14 +84,14 @@ def test_sliding_reaches_the_surface_within_the_theorem1_bound_and_the_error_van
         assume(case.r_tilde >= 1 and s.p > case.r_tilde)  # (for lipschitz, p - r~ = 0 crashes: xfail below)
         d0 = core.design(spec, s)
         k = s.p - case.r_tilde
-        poles = None if kind == "lipschitz" else data.draw(requested_poles([complex(z) for z in d0.fixed_modes], k))
+        poles = None if FAMILIES[kind].lmi else data.draw(requested_poles([complex(z) for z in d0.fixed_modes], k))
         assume(poles is None or not defective(d0.fixed_modes))
         e0 = np.array(data.draw(st.lists(st.integers(-2, 2), min_size=s.p, max_size=s.p)), dtype=float)
         assume(np.any(e0[:case.r_tilde]))
         Nb0 = d0.error_equation()[0]
         # g far above the drift: reaching takes t ~ |e_y(0)|/g <= 1/(4|N|), during which e grows by e^(1/4) at most
         g = 4.0 * (1.0 + np.linalg.norm(Nb0, 2) * np.linalg.norm(e0))
-        d = core.design(spec, s, sliding_gain=g, **({} if kind == "lipschitz" else {"poles": poles}))
+        d = core.design(spec, s, sliding_gain=g, **({} if FAMILIES[kind].lmi else {"poles": poles}))
         Nb, B = d.error_equation()
         rt = d.r_tilde
         K = np.hstack([np.eye(rt), np.zeros((rt, s.p - rt))])

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import direct
-from ..planted import Planted, as_matrix, check_partition, free_rows, hurwitz_block
+from ..planted import Planted, as_matrix, check_partition, implicit_observer_blocks
 from ..systems import DescriptorSystem
 from .base import Family
 from .blocks import implicit_relation, state_rows
@@ -95,15 +95,9 @@ def sized(rng: np.random.Generator, n: int, N: int, r: int, p: int, r_tilde: int
     if not (1 <= k <= n <= N and r_tilde <= r and r + k <= N):
         raise ValueError("planted descriptor: need 1 <= p - r~ <= n <= N, r~ <= r, r + p - r~ <= N")
     E = rng.standard_normal((n, N))
-    C = rng.standard_normal((r, N))
-    P2 = rng.standard_normal((k, n))
-    M = rng.standard_normal((p, r))
-    L1 = M[:r_tilde] @ C
-    L2 = P2 @ E + M[r_tilde:] @ C
-    N21, N22, T2 = rng.standard_normal((k, r_tilde)), hurwitz_block(rng, k), rng.standard_normal((k, r))
-    A = np.linalg.pinv(P2) @ (N21 @ L1 + N22 @ L2 + T2 @ C) + free_rows(rng, P2, N)
+    b = implicit_observer_blocks(rng, E, r, p, r_tilde)
     B = rng.standard_normal((n, 1))
-    return Planted(DescriptorSystem.from_matrices(E, A, B, C, np.vstack([L1, L2])), r_tilde, N22)
+    return Planted(DescriptorSystem.from_matrices(E, b["A"], B, b["C"], b["L"]), r_tilde, b["N22"])
 
 
 class DescriptorFamily(Family):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import direct
-from ..planted import Planted, as_matrix, check_partition, free_rows, hurwitz_block
+from ..planted import Planted, as_matrix, check_partition, free_rows, implicit_observer_blocks
 from ..systems import NeutralSystem
 from .base import Family
 from .blocks import implicit_relation, state_rows
@@ -88,18 +88,12 @@ def sized(rng: np.random.Generator, n: int, r: int, p: int, r_tilde: int) -> Pla
     if not (1 <= k <= n and r_tilde <= r and r + k <= n):
         raise ValueError("planted neutral: need 1 <= p - r~ <= n, r~ <= r, r + p - r~ <= n")
     E = np.eye(n) + 0.1 * rng.standard_normal((n, n))
-    C = rng.standard_normal((r, n))
-    P2 = rng.standard_normal((k, n))
-    M = rng.standard_normal((p, r))
-    L1 = M[:r_tilde] @ C
-    L2 = P2 @ E + M[r_tilde:] @ C
-    N21, N22, T2 = rng.standard_normal((k, r_tilde)), hurwitz_block(rng, k), rng.standard_normal((k, r))
-    Pp = np.linalg.pinv(P2)
-    A = Pp @ (N21 @ L1 + N22 @ L2 + T2 @ C) + free_rows(rng, P2, n)
-    Ad = Pp @ rng.standard_normal((k, r)) @ C + free_rows(rng, P2, n)
+    b = implicit_observer_blocks(rng, E, r, p, r_tilde)
+    C, P2 = b["C"], b["P2"]
+    Ad = b["P2_pinv"] @ rng.standard_normal((k, r)) @ C + free_rows(rng, P2, n)
     F = 0.3 * free_rows(rng, P2, n) / max(1.0, n ** 0.5)
     B = rng.standard_normal((n, 1))
-    return Planted(NeutralSystem.from_matrices(E, A, Ad, F, B, C, np.vstack([L1, L2])), r_tilde, N22)
+    return Planted(NeutralSystem.from_matrices(E, b["A"], Ad, F, B, C, b["L"]), r_tilde, b["N22"])
 
 
 class NeutralFamily(Family):
