@@ -20,7 +20,8 @@ KIND                      chapter  module
 from __future__ import annotations
 
 from . import darouach, descriptor, lipschitz, neutral, unknown_input
-from .base import Case, Family, Registry
+from .base import Family, Registry
+from .case import Case
 
 __all__ = ["FAMILIES", "CONSTRUCTIONS", "Case", "Family", "Registry", "family_of"]
 

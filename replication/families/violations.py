@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import planted
-from .base import Case
+from .case import Case
 from .blocks import blockdiag, draw_axis_block, draw_unstable_block
 
 __all__ = ["NEAR_AXIS_MODES", "COMMON", "planted_case", "hidden_stable", "hidden_input", "hidden_mode"]
