@@ -91,7 +91,7 @@ def test_equivalent_systems_never_get_opposite_answers(tmp_path, kind):
     @given(data=st.data())
     def prop(data):
         case = data.draw(cases(kind, families))
-        if FAMILIES[kind].lmi and case.system.p == case.r_tilde:
+        if kind == "lipschitz" and case.system.p == case.r_tilde:
             return
         if data.draw(st.booleans()):
             case = campaign.change_basis(DrawSource(data.draw), case)
