@@ -53,9 +53,9 @@ MUTANTS = (
            "tol = rel * s[0] if s[0] > 0 else 0.0", "tol = 1000 * rel * s[0] if s[0] > 0 else 0.0",
            "rank decisions with a 1000x looser tolerance"),
     # the statement branch's last rule: a failing statement with a residual the recomputed value
-    # does not have is an ERRATUM, without evidence it DIFFERS (claims/__init__.py; update the
+    # does not have is an ERRATUM, without evidence it DIFFERS (claims/verdicts.py; update the
     # pattern when those rules are rewritten)
-    Mutant("statement-erratum-differs-swapped", "replication/claims/__init__.py", "_decide_statement",
+    Mutant("statement-erratum-differs-swapped", "replication/claims/verdicts.py", "_decide_statement",
            'return (ERRATUM, why) if err else (DIFFERS, "")', 'return (DIFFERS, why) if err else (ERRATUM, "")',
            "ERRATUM and DIFFERS swapped for failing statements"),
 )

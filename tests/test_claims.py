@@ -149,7 +149,32 @@ def _stmt(printed="holds", kind="theorem", ek="false statement", **kw):
 
 def test_statement_branch_holds_as_printed_is_reproduced():
     assert decide(_stmt(), Recomputed(True)).verdict == REPRODUCED
-    assert decide(_stmt("fails"), Recomputed(False)).verdict == REPRODUCED  # a printed 'fails' that fails
+    # a statement the thesis says fails (declared by the claim, not read from its text) that fails
+    assert decide(_stmt("fails", printed_holds=False), Recomputed(False)).verdict == REPRODUCED
+    assert decide(_stmt("fails", printed_holds=False), Recomputed(True)).verdict == DIFFERS
+
+
+def test_what_a_statement_asserts_is_declared_not_read_from_its_printed_text():
+    """The verdict depends on ``printed_holds`` alone; a printed 'fails' that does not declare it is refused
+    (it would otherwise be judged as asserting that the statement holds)."""
+    said_fails = _stmt("the observer exists", printed_holds=False)
+    assert decide(said_fails, Recomputed(False)).verdict == REPRODUCED
+    assert decide(_stmt("the observer exists"), Recomputed(False)).verdict == DIFFERS
+    for text in ("fails", "False", " does not hold "):
+        with pytest.raises(ValueError, match="printed_holds = false"):
+            _stmt(text)
+    with pytest.raises(ValueError, match="is for a statement"):
+        PrintedClaim("x.m", "", "[1 2]", "matrix", printed_holds=False)
+
+
+def test_verdict_fields_are_enums_and_unknown_strings_are_refused():
+    v = claims.Verdict("x.v", "", "holds", "", "ERRATUM", "why", erratum_kind="typo")
+    assert v.verdict is claims.Outcome.ERRATUM and v.erratum_kind is claims.ErratumKind.TYPO
+    assert claims.Verdict("x.c", "", "0", "", "DESIGN CHOICE", None).verdict is claims.Uncounted.DESIGN_CHOICE
+    with pytest.raises(ValueError):
+        claims.Verdict("x.w", "", "holds", "", "REPRODUCED?", None)
+    with pytest.raises(ValueError):
+        claims.Verdict("x.k", "", "holds", "", ERRATUM, "why", erratum_kind="slip")
 
 
 def test_statement_branch_holds_after_correction_is_an_erratum():
