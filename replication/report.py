@@ -137,8 +137,8 @@ def all_verdicts(chapters, symbolic_steps) -> dict[str, list[Verdict]]:
 
     Parameters
     ----------
-    chapters : list of dict
-        ``{"result": ChapterResult, "verdicts": [Verdict]}`` per example.
+    chapters : list of replication.pipeline.ChapterRun
+        Per example its ``result`` (ChapterResult) and ``verdicts``.
     symbolic_steps : list of dict or None
 
     Returns
@@ -147,7 +147,7 @@ def all_verdicts(chapters, symbolic_steps) -> dict[str, list[Verdict]]:
     """
     out: dict[str, list[Verdict]] = {}
     for ch in chapters:
-        out.setdefault(ch["result"].chapter, []).extend(ch["verdicts"])
+        out.setdefault(ch.result.chapter, []).extend(ch.verdicts)
     for cid, ver in derivation_verdicts(symbolic_steps or []).items():
         out.setdefault(cid, []).extend(ver)
     return out
@@ -572,8 +572,8 @@ def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaig
 
     Parameters
     ----------
-    chapters : list of dict
-        ``{"result": ChapterResult, "verdicts": [Verdict]}`` per example.
+    chapters : list of replication.pipeline.ChapterRun
+        Per example its ``result`` (ChapterResult) and ``verdicts``.
     symbolic_steps : list of dict or None
         The symbolic re-derivation steps (``symbolic.Step.as_dict()``).
     bench_link : str
@@ -592,7 +592,7 @@ def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaig
         reference that does not resolve (:func:`check_references`).
     """
     by_chapter = all_verdicts(chapters, symbolic_steps)
-    results = [ch["result"] for ch in chapters]
+    results = [ch.result for ch in chapters]
     raw = {FRONT: front_page(by_chapter, results, bench_link)}
     for pid, title, chapter_ids in PARTS:
         raw[page_of(pid)] = part_page(pid, title, chapter_ids, by_chapter, results)

@@ -36,15 +36,16 @@ import pytest  # noqa: E402
 SESSION_GROUPS = {"symbolic_steps": "proofs", "ch3_chapter": "proofs", "ch6_chapter": "proofs"}
 
 
-def _chapter(cid: str) -> dict:
-    """One chapter as ``run_chapters`` gives it: {"result", "verdicts"}."""
+def _chapter(cid: str):
+    """One chapter as ``run_chapters`` gives it: a ``pipeline.ChapterRun`` (result, verdicts)."""
     import importlib
 
     from replication import claims
     from replication.examples import CHAPTERS
+    from replication.pipeline import ChapterRun
 
     res = importlib.import_module(CHAPTERS[cid]).run()
-    return {"result": res, "verdicts": claims.evaluate(cid, res.recomputed)}
+    return ChapterRun(res, claims.evaluate(cid, res.recomputed))
 
 
 @pytest.fixture(scope="session")

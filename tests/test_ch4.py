@@ -189,9 +189,9 @@ def check_ch4_claim_rows(rows) -> None:
 def test_claims_rows_carry_readings_and_checked_by(result, verdicts):
     """What ``python -m replication claims --chapter ch4 --format json`` prints (``claims_rows``),
     on this module's run (end to end as a process: test_cli's slow tier)."""
-    from replication.__main__ import claims_rows
+    from replication.pipeline import ChapterRun, claims_rows
 
-    chapter = {"result": result, "verdicts": [verdicts[c.id] for c in claims.load("ch4")]}
+    chapter = ChapterRun(result, [verdicts[c.id] for c in claims.load("ch4")])
     check_ch4_claim_rows(claims_rows([chapter], [], ["ch4"]))
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from replication import claims
-from replication.__main__ import _chapters
+from replication.pipeline import chapters_to_run
 from replication.examples import ch7_conclusions
 
 
@@ -53,4 +53,4 @@ def test_only_the_direct_claims_of_chapter_7_are_counted():
 
 
 def test_a_derived_chapter_brings_its_sources():
-    assert [c for c, _ in _chapters("ch7")] == ["ch3", "ch4", "ch5", "ch6", "ch7"]
+    assert [c for c, _ in chapters_to_run("ch7")] == ["ch3", "ch4", "ch5", "ch6", "ch7"]

@@ -5,12 +5,13 @@ import pytest
 from replication import claims
 from replication.claims import ERRATUM, DIFFERS, NOT_CHECKABLE, REPRODUCED, PrintedClaim, Recomputed, decide
 from replication.examples import CHAPTERS, ch3_neutral
+from replication.pipeline import ChapterRun
 
 
 @pytest.fixture
 def ch3(ch3_chapter):
     """The §3.4 run and its verdicts, computed once a session (tests/conftest.py)."""
-    return ch3_chapter["result"], ch3_chapter["verdicts"]
+    return ch3_chapter.result, ch3_chapter.verdicts
 
 
 def test_tolerance_is_half_a_unit_of_the_last_printed_digit():
@@ -48,7 +49,7 @@ def test_transposed_and_set_parsing():
 
 
 def test_every_non_reproduced_verdict_has_a_note(ch3, ch6_chapter):
-    for v in ch3[1] + ch6_chapter["verdicts"]:
+    for v in ch3[1] + ch6_chapter.verdicts:
         assert v.verdict in claims.VERDICTS + claims.UNCOUNTED
         if v.verdict == claims.ERRATUM:
             assert v.erratum_kind in claims.ERRATUM_KINDS, v.id
@@ -60,7 +61,7 @@ def test_figures_of_chapters_3_and_6_are_drawn_readable(ch3, ch6_chapter, tmp_pa
     """Figs. 3.1 and 6.1 and the full-plant figures: ``style.save`` refuses an unreadable figure."""
     from replication import figures
 
-    for res in (ch3[0], ch6_chapter["result"]):
+    for res in (ch3[0], ch6_chapter.result):
         for f in res.figures:
             figures.make(f.name, res, tmp_path)
             assert (tmp_path / "figures" / "svg" / f"{f.name}.svg").stat().st_size > 1000
@@ -72,17 +73,17 @@ def test_every_claim_of_every_chapter_is_recomputed():
     claims file, in file order, a verdict decided from a value that run recomputed; nothing is
     recomputed without a claim.  (The fast tier checks the same chapter by chapter in each
     chapter's test file, on that file's shared run.)"""
-    from replication.__main__ import run_chapters
+    from replication.pipeline import run_chapters
 
-    chapters = run_chapters(None, jobs=2)
-    assert [ch["result"].chapter for ch in chapters] == list(CHAPTERS)
+    chapters = run_chapters(None, jobs=2).chapters
+    assert [ch.result.chapter for ch in chapters] == list(CHAPTERS)
     for ch in chapters:
-        cid, res = ch["result"].chapter, ch["result"]
+        cid, res = ch.result.chapter, ch.result
         ids = [c.id for c in claims.load(cid)]
         assert ids and all(i.startswith(cid + ".") for i in ids)
         assert set(res.recomputed) == set(ids), cid
-        assert [v.id for v in ch["verdicts"]] == ids
-        for v in ch["verdicts"]:
+        assert [v.id for v in ch.verdicts] == ids
+        for v in ch.verdicts:
             assert v.verdict in claims.VERDICTS + claims.UNCOUNTED, v.id
             assert v.recomputed is not None and str(v.recomputed).strip(), v.id
 
@@ -120,8 +121,8 @@ def test_report_is_deterministic(ch3):
     from replication import report
 
     res, ver = ch3
-    a = report.render_pages([{"result": res, "verdicts": ver}], None)
-    b = report.render_pages([{"result": res, "verdicts": ver}], None)
+    a = report.render_pages([ChapterRun(res, ver)], None)
+    b = report.render_pages([ChapterRun(res, ver)], None)
     assert a == b and not any("/work/" in t for t in a.values()) and "REPRODUCED" in a["REPORT.md"]
 
 
@@ -130,8 +131,8 @@ def test_report_refuses_unresolved_references(ch3):
     from replication import report
 
     res, ver = ch3
-    pages = report.render_pages([{"result": res, "verdicts": ver}], None)  # passes its own check
-    known = report.known_ids(report.all_verdicts([{"result": res, "verdicts": ver}], None), [res])
+    pages = report.render_pages([ChapterRun(res, ver)], None)  # passes its own check
+    known = report.known_ids(report.all_verdicts([ChapterRun(res, ver)], None), [res])
     report.check_references(pages, known)
     with pytest.raises(ValueError, match="ch3.no_such_claim"):
         report.check_references({**pages, "report/ch3.md": pages["report/ch3.md"] + "\nsee ch3.no_such_claim"}, known)

@@ -9,8 +9,7 @@ import shutil
 
 import pytest
 
-import replication.__main__ as cli
-from replication import claims_cache
+from replication import claims_cache, pipeline
 from test_cli import CLAIM_KEYS, run
 
 
@@ -40,7 +39,7 @@ def test_claims_is_served_from_the_cache_with_the_bytes_of_a_recomputation(cache
     assert (cache / f"claims-{key}" / "ch2_comparison.json").is_file()
     fresh_table = run("claims", "--chapter", "ch2_comparison", "--no-cache")
     assert fresh_table.returncode == 0 and "ch2_comparison: run" in fresh_table.stderr
-    monkeypatch.setattr(cli, "run_chapters", refuse_to_compute)
+    monkeypatch.setattr(pipeline, "run_chapters", refuse_to_compute)
     again = run("claims", "--chapter", "ch2_comparison", "--format", "json")
     assert again.returncode == 0, again.stderr
     assert again.stdout == first.stdout and "read from" in again.stderr and key[:16] in again.stderr
@@ -76,7 +75,7 @@ def test_a_change_of_source_or_claims_file_changes_the_key_and_is_a_miss(cache, 
     f.write_bytes(f.read_bytes() + b"\n")
     assert claims_cache.cache_key(roots) != key
     monkeypatch.setattr(claims_cache, "_package_roots", lambda: roots)
-    monkeypatch.setattr(cli, "run_chapters", refuse_to_compute)
+    monkeypatch.setattr(pipeline, "run_chapters", refuse_to_compute)
     p = run("claims", "--chapter", "ch2_comparison")
     assert p.returncode == 3 and "miss for ch2_comparison" in p.stderr and "claims recomputed" in p.stderr
 
@@ -107,12 +106,13 @@ def test_replicate_stores_the_rows_claims_prints(cache, tmp_path, monkeypatch, c
     derivation step) stores each chapter's rows; ``claims --chapter ch3`` then prints exactly
     ``claims_rows`` of that run, without computing."""
     steps = [s.as_dict() for s in symbolic_steps]
-    monkeypatch.setattr(cli, "_run", lambda only, progress, jobs, symbolic, draw=None: ([ch3_chapter], steps, []))
+    monkeypatch.setattr(pipeline, "run_chapters",
+                        lambda only, progress, jobs, symbolic, draw=None: pipeline.Run([ch3_chapter], steps, []))
     p = run("replicate", "--only", "ch3", "--stage", "report", "--out", str(tmp_path / "out"))
     assert p.returncode == 0, p.stderr
     assert "stored" in p.stderr and (tmp_path / "out" / "REPORT.md").is_file()
-    monkeypatch.setattr(cli, "run_chapters", refuse_to_compute)
+    monkeypatch.setattr(pipeline, "run_chapters", refuse_to_compute)
     q = run("claims", "--chapter", "ch3", "--format", "json")
     assert q.returncode == 0, q.stderr
-    assert json.loads(q.stdout) == cli.claims_rows([ch3_chapter], steps, ["ch3"])
+    assert json.loads(q.stdout) == pipeline.claims_rows([ch3_chapter], steps, ["ch3"])
     assert any(r["id"].startswith("ch3.proof.") for r in json.loads(q.stdout))

@@ -153,7 +153,7 @@ CLAIM_KEYS = {"id", "where", "printed", "recomputed", "verdict", "note", "kind",
 
 def test_claims_json_for_ch3(ch3_chapter, symbolic_steps):
     """The rows ``claims --chapter ch3 --format json`` prints (``claims_rows`` on the shared run)."""
-    from replication.__main__ import claims_rows
+    from replication.pipeline import claims_rows
 
     rows = json.loads(json.dumps(claims_rows([ch3_chapter], [s.as_dict() for s in symbolic_steps], ["ch3"])))
     assert rows and all(set(r) == CLAIM_KEYS for r in rows)
@@ -206,7 +206,7 @@ def test_design_descriptor_printed_conditions_hold_but_no_observer(tmp_path):
 
 def test_claims_json_for_ch6(ch6_chapter, symbolic_steps):
     """The rows ``claims --chapter ch6 --format json`` prints (``claims_rows`` on the shared run)."""
-    from replication.__main__ import claims_rows
+    from replication.pipeline import claims_rows
 
     rows = json.loads(json.dumps(claims_rows([ch6_chapter], [s.as_dict() for s in symbolic_steps], ["ch6"])))
     ids = {r["id"] for r in rows}

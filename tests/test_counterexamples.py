@@ -31,7 +31,7 @@ def verdicts(ch3_chapter, ch6_chapter, symbolic_steps):
     out = {}
     for cid in CHECKED:
         if cid in ("ch3", "ch6"):
-            ver = (ch3_chapter if cid == "ch3" else ch6_chapter)["verdicts"]
+            ver = (ch3_chapter if cid == "ch3" else ch6_chapter).verdicts
         else:
             ver = claims.evaluate(cid, importlib.import_module(CHAPTERS[cid]).run().recomputed)
         out.update({v.id: v for v in ver})
@@ -78,11 +78,11 @@ def test_every_false_statement_has_its_counterexample_rechecked(verdicts):
 def test_no_other_chapter_has_a_false_statement_or_data_error():
     """The whole report (every chapter, run as ``replicate`` runs them): its counted false statements and
     data errors all belong to the chapters the tests above check."""
-    from replication.__main__ import run_chapters
+    from replication.pipeline import run_chapters
     from replication.report import all_verdicts
 
-    chapters, steps = run_chapters(None, symbolic=True)
-    found = {cid for cid, ver in all_verdicts(chapters, steps).items() for v in ver
+    run = run_chapters(None, symbolic=True)
+    found = {cid for cid, ver in all_verdicts(run.chapters, run.steps).items() for v in ver
              if v.counted and v.verdict == claims.ERRATUM and v.erratum_kind in ("false statement", "data error")}
     assert found <= set(CHECKED), sorted(found - set(CHECKED))
 

@@ -131,7 +131,7 @@ def test_rendered_claim_rows_fit_and_link_their_evidence(ch3_chapter):
     page = report.render_pages([ch3_chapter], None)["report/ch3.md"]
     rows = [line for line in page.split("\n") if line.startswith("| <a id=")]
     assert rows and all(len(r) <= MAX_LINE for r in rows)
-    for v in ch3_chapter["verdicts"]:
+    for v in ch3_chapter.verdicts:
         assert f'<a id="c-{v.id.lower().replace(".", "-").replace("_", "-")}"></a>' in page, v.id
 
 
