@@ -3,7 +3,8 @@
 A design holds the observer matrices under the chapter's own names (``d.N``, ``d.J``,
 ``d.E`` …, also reachable as ``d.matrices``), the intermediate quantities the thesis
 prints (``d.F22``, ``d.G2``, ``d.Z1`` … in ``d.blocks``, in the partitioned coordinates
-(3.13b)/(4.14)), the stabilisation record (requested vs achieved poles, or the LMI
+(3.13b)/(4.14)); each name is a documented property (:data:`THESIS_NAMES`), the
+stabilisation record (requested vs achieved poles, or the LMI
 certificate), the conditions the design evaluated, and its verification.  Its Theorem 1
 residuals are computed from the matrices whenever asked (:meth:`ObserverDesign.residuals`),
 never stored.
@@ -17,7 +18,8 @@ import numpy as np
 
 from .stabilisation import Stabilisation
 
-__all__ = ["Verification", "ObserverDesign", "Residual", "relative_residual", "forward_residual", "measure", "unit"]
+__all__ = ["Verification", "ObserverDesign", "THESIS_NAMES", "Residual", "relative_residual", "forward_residual",
+           "measure", "unit"]
 
 
 @dataclass(frozen=True)
@@ -173,6 +175,25 @@ class Verification:
         return not self.failures
 
 
+def _thesis_name(name: str, doc: str) -> property:
+    """A read-only attribute of :class:`ObserverDesign` for the matrix ``name``: looked up in
+    ``matrices``, then ``blocks``, then ``extras``; an AttributeError when the design has none."""
+
+    def get(self):
+        for store in (self.matrices, self.blocks, self.extras):
+            if name in store:
+                return store[name]
+        raise AttributeError(f"{type(self).__name__} of kind {self.kind!r} has no matrix {name!r}")
+
+    get.__name__ = name
+    return property(get, doc=doc)
+
+
+#: every name a design's ``matrices``, ``blocks`` or ``extras`` may hold (each is an attribute)
+THESIS_NAMES = ("N", "J", "Jd", "H", "M", "P", "T", "K", "E", "Gamma", "K_surface", "F11", "F12", "F21", "F22", "G1",
+                "G2", "Z1", "Z2", "Au")
+
+
 @dataclass(frozen=True)
 class ObserverDesign:
     """A designed sliding mode functional observer (or a Darouach observer, §2.2.3).
@@ -227,13 +248,32 @@ class ObserverDesign:
     partition_orthogonal: bool = True
     _memo: dict = field(default_factory=dict, repr=False, compare=False)
 
-    def __getattr__(self, name):
-        # only called when normal lookup fails: the matrices and blocks by their thesis names
-        d = object.__getattribute__(self, "__dict__")
-        for store in ("matrices", "blocks", "extras"):
-            if name in d.get(store, {}):
-                return d[store][name]
-        raise AttributeError(f"{type(self).__name__} of kind {d.get('kind')!r} has no matrix {name!r}")
+    # ------------------------------------------------ the matrices by their thesis names
+    # (properties, so dir(), IDEs and the docs see them; a name the design's kind has not is an
+    # AttributeError, so hasattr(d, "Jd") says whether the observer has a Jd)
+    N = _thesis_name("N", "The observer's state matrix: ẇ = N w + J y + H u + Γ sgn(·) ((2.78), (4.4)); "
+                          "every kind.")
+    J = _thesis_name("J", "The gain on y in the observer's state equation; every kind.")
+    Jd = _thesis_name("Jd", "The gain on the delayed output y(t − h) (Chapter 3, neutral).")
+    H = _thesis_name("H", "The gain on u in the observer's state equation; every kind.")
+    M = _thesis_name("M", "M of Theorem 1 (Chapters 3 and 6, neutral and descriptor).")
+    P = _thesis_name("P", "P of Theorem 1 (P x is what the observer's state tracks); every kind.")
+    T = _thesis_name("T", "T of Theorem 1 (Chapters 3 and 6, neutral and descriptor).")
+    K = _thesis_name("K", "K: the sliding-surface selector (3.11) in Chapters 3 and 6 (= ``K_surface``); the gain "
+                          "K = J − N E of (2.42) for the unknown-input, Darouach and Lipschitz kinds.")
+    E = _thesis_name("E", "E of (4.5): the feedthrough ẑ = w + E y (unknown-input, Darouach and Lipschitz kinds).")
+    Gamma = _thesis_name("Gamma", "Γ (p × r̃): the switching gain of the term Γ sgn(e_y), mapped to z; every kind.")
+    K_surface = _thesis_name("K_surface", "K of (3.11)/(4.11) mapped to z: the sliding variable is K_surface e; "
+                                          "every kind.")
+    F11 = _thesis_name("F11", "Block (1, 1) of F in the partitioned coordinates (3.13b)/(4.14); every kind.")
+    F12 = _thesis_name("F12", "Block (1, 2) of F in the partitioned coordinates (3.13b)/(4.14); every kind.")
+    F21 = _thesis_name("F21", "Block (2, 1) of F in the partitioned coordinates (3.13b)/(4.14); every kind.")
+    F22 = _thesis_name("F22", "Block (2, 2) of F (partitioned coordinates): N22 = F22 − Z2 G2; every kind.")
+    G1 = _thesis_name("G1", "The first block row of G in the partitioned coordinates; every kind.")
+    G2 = _thesis_name("G2", "The second block row of G (partitioned coordinates): N22 = F22 − Z2 G2; every kind.")
+    Z1 = _thesis_name("Z1", "The free parameter Z1 (r̃ × k) of steps 5–6 (zero unless given); every kind.")
+    Z2 = _thesis_name("Z2", "The stabilising Z2 of step 4: N22 = F22 − Z2 G2 Hurwitz; every kind.")
+    Au = _thesis_name("Au", "A_u of (6.16), the descriptor system's completion (Chapter 6, descriptor).")
 
     # --------------------------------------------------------------- spectra
     @property
