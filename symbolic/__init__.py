@@ -62,17 +62,24 @@ def modules_of(chapters) -> tuple[str, ...]:
 
 
 def run_modules(names) -> list[Step]:
-    """The steps of the modules ``names``, in the order given."""
+    """The steps of the modules ``names``, in the order given.
+
+    Raises
+    ------
+    KeyError
+        A name that is not in :data:`MODULES`.
+    ModuleNotFoundError
+        A module of :data:`MODULES` that cannot be imported (renamed or removed): a registered
+        derivation never vanishes from the report silently.
+    """
     import importlib
 
+    unknown = [name for name in names if name not in MODULES]
+    if unknown:
+        raise KeyError(f"symbolic: no module {', '.join(unknown)} in MODULES ({', '.join(MODULES)})")
     out: list[Step] = []
     for name in names:
-        try:
-            mod = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__name__}.{name}":
-                continue  # module not written yet
-            raise
+        mod = importlib.import_module(f"{__name__}.{name}")
         out.extend(mod.steps())
     return out
 
