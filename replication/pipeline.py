@@ -73,7 +73,15 @@ class Replicated:
 
 
 def progress_line(msg, dt) -> None:
-    """The progress line on stderr: ``[  1.23 s] what finished``."""
+    """The progress line on stderr: ``[  1.23 s] what finished``.
+
+    Parameters
+    ----------
+    msg : str
+        What finished.
+    dt : float
+        How long it took (s).
+    """
     print(f"[{dt:6.2f} s] {msg}", file=sys.stderr, flush=True)
 
 
@@ -257,7 +265,17 @@ def _write_report(run: Run, out_root: Path, progress, whole_run: bool) -> dict:
 
 def write_review(results, drawn, out_root) -> None:
     """The review PDF ``figures/pdf/review.pdf``: every figure drawn (pickled by the workers) with
-    its caption, in thesis order."""
+    its caption, in thesis order.
+
+    Parameters
+    ----------
+    results : list of ChapterResult
+        The chapters run (their figure specs give the captions).
+    drawn : list of (str, bytes)
+        (figure name, pickled figure), as :attr:`Run.drawn`.
+    out_root : Path
+        The output directory.
+    """
     import pickle
 
     from .figures import index, style
@@ -315,13 +333,36 @@ def claims(chapter=None, use_cache: bool = True, progress=progress_line) -> list
 
 def claims_rows(chapters, steps, wanted=None) -> list[dict]:
     """The rows ``claims`` prints (JSON-ready): for each chapter in ``wanted`` (default: all run) the
-    claims the report counts — its own, then its derivation steps (Appendix A has only derivation steps)."""
+    claims the report counts — its own, then its derivation steps (Appendix A has only derivation steps).
+
+    Parameters
+    ----------
+    chapters : list of ChapterRun
+    steps : list of dict or None
+        The symbolic steps (``symbolic.Step.as_dict()``).
+    wanted : list of str, optional
+        Chapter ids to list (the chapters a derived one needs were run but are not listed).
+
+    Returns
+    -------
+    list of dict
+    """
     return [r for part in claims_rows_by_chapter(chapters, steps, wanted).values() for r in part]
 
 
 def claims_rows_by_chapter(chapters, steps, wanted=None) -> dict[str, list[dict]]:
     """:func:`claims_rows` grouped by chapter id, in the order printed (what the ``claims`` cache
-    stores, one entry a chapter)."""
+    stores, one entry a chapter).
+
+    Parameters
+    ----------
+    chapters, steps, wanted
+        As for :func:`claims_rows`.
+
+    Returns
+    -------
+    dict[str, list of dict]
+    """
     from .report import all_verdicts
 
     if wanted:  # the chapters a derived one needs were run, but only those asked for are listed
@@ -343,7 +384,16 @@ def _complete_rows(run: Run) -> dict[str, list[dict]]:
 
 # -------------------------------------------------------------- claims cache
 def claims_cache_key(progress=progress_line) -> str:
-    """The claims cache's key for this package and environment (:func:`replication.claims_cache.cache_key`)."""
+    """The claims cache's key for this package and environment (:func:`replication.claims_cache.cache_key`).
+
+    Parameters
+    ----------
+    progress : callable(label, seconds), optional
+
+    Returns
+    -------
+    str
+    """
     from .claims_cache import cache_key
 
     t0 = time.perf_counter()
@@ -359,7 +409,20 @@ def _shown(key: str) -> str:
 
 
 def cached_rows(key, order, progress=progress_line):
-    """The cached rows of the chapters ``order`` (None: every chapter), or None on a miss."""
+    """The cached rows of the chapters ``order`` (None: every chapter), or None on a miss.
+
+    Parameters
+    ----------
+    key : str
+        :func:`claims_cache_key`.
+    order : list of str or None
+        The chapters, in the order printed.
+    progress : callable(label, seconds), optional
+
+    Returns
+    -------
+    list of dict or None
+    """
     from .claims_cache import cache_dir, load_rows
 
     t0 = time.perf_counter()
@@ -374,7 +437,18 @@ def cached_rows(key, order, progress=progress_line):
 
 
 def store_claims(key, by_chapter, whole_run, progress=progress_line) -> None:
-    """Store the rows; a cache that cannot be written is said on stderr and does not fail the command."""
+    """Store the rows; a cache that cannot be written is said on stderr and does not fail the command.
+
+    Parameters
+    ----------
+    key : str
+        :func:`claims_cache_key`.
+    by_chapter : dict[str, list of dict]
+        :func:`claims_rows_by_chapter`.
+    whole_run : bool
+        Every chapter was run, in the order of ``claims`` without --chapter (stored as the whole table too).
+    progress : callable(label, seconds), optional
+    """
     from .claims_cache import cache_dir, store_rows
 
     t0 = time.perf_counter()

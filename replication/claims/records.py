@@ -147,7 +147,17 @@ class PrintedClaim:
 
 
 def category(kind: str) -> str:
-    """number / behaviour / theorem / derivation / choice / data for a claim kind."""
+    """number / behaviour / theorem / derivation / choice / data for a claim kind.
+
+    Parameters
+    ----------
+    kind : str
+        A claim kind (matrix, set, number, holds, behaviour, theorem, derivation, choice, data).
+
+    Returns
+    -------
+    str
+    """
     return _CATEGORY[kind]
 
 
