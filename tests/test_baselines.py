@@ -368,10 +368,13 @@ def _thinned(result, every=10):
     def thin(v):
         if isinstance(v, np.ndarray) and v.ndim >= 1 and v.shape[0] > 100:
             return v[::every]
-        if isinstance(v, list):
-            return [thin(x) for x in v]
+        if isinstance(v, tuple):
+            return tuple(thin(x) for x in v)
         return v
-    data = {k: {kk: thin(vv) for kk, vv in d.items()} if k in ("fig1_3", "fig1_4") else d for k, d in result.data.items()}
+
+    def thinned(d):  # a figure's data contract (replication.figures.data), every field thinned
+        return dataclasses.replace(d, **{f.name: thin(getattr(d, f.name)) for f in dataclasses.fields(d)})
+    data = {k: thinned(d) if k in ("fig1_3", "fig1_4") else d for k, d in result.data.items()}
     return dataclasses.replace(result, data=data)
 
 

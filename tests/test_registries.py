@@ -43,3 +43,24 @@ def test_every_bench_section_module_has_markdown_and_a_missing_one_raises(monkey
         bench._module_section("replication.simulate.no_such_bench")
     with pytest.raises(AttributeError, match="without markdown"):
         bench._module_section("replication.tolerances")
+
+
+def test_a_figure_reads_its_data_contract_and_refuses_anything_else():
+    """``figures.data.figure_data``: the entry of ``ChapterResult.data`` a figure draws from must be its
+    contract's dataclass; a missing entry or a plain dict is one TypeError naming the figure."""
+    import numpy as np
+
+    from replication import figures
+    from replication.examples._common import ChapterResult
+    from replication.figures.data import CONTRACTS, ErrorPortrait, figure_data
+
+    assert set(CONTRACTS) <= set(figures.REGISTRY)
+    portrait = ErrorPortrait(np.zeros(3), np.zeros((3, 2)), ())
+    result = ChapterResult("ch1", "", {}, [], [], data={"fig1_3": portrait, "fig1_4": {"t": np.zeros(3)}})
+    assert figure_data(result, "fig1_3") is portrait
+    with pytest.raises(TypeError, match="fig1_4: chapter ch1's data\\['fig1_4'\\] must be a SlidingPortrait, got dict"):
+        figure_data(result, "fig1_4")
+    with pytest.raises(TypeError, match="got NoneType"):
+        figure_data(ChapterResult("ch1", "", {}, [], []), "fig1_3")
+    with pytest.raises(KeyError):
+        figure_data(result, "fig9_9")

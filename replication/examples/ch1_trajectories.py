@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..claims import Recomputed
+from ..figures.data import ErrorPortrait, SlidingPortrait
 from ..formatting import fmt_modes, fmt_num
 from ..observers import luenberger, utkin
 from ..tolerances import SLIDING_ZERO
@@ -223,7 +224,7 @@ def _decay_order(obs, e0, ts, lam) -> tuple[float, float]:
 
 
 # ------------------------------------------------------------------ claims
-def _fig13_claims(obs, t) -> tuple[dict, dict]:
+def _fig13_claims(obs, t) -> tuple[dict, ErrorPortrait]:
     st = spiral_stats(obs, E0, t)
     sim_dev = observed_plant_check(obs, t)
     turns = abs(st["angle"]) / (2 * np.pi)
@@ -251,10 +252,10 @@ def _fig13_claims(obs, t) -> tuple[dict, dict]:
                   "spiral is a property of the gain (zeta < 1), not of the start or the plant."),
             depends_on=("ch1.plant", "ch1.luenberger_poles")),
     }
-    return rc, dict(t=t, e=st["e"], ring=[r["e"] for r in ring[:: RING // 8]])
+    return rc, ErrorPortrait(t, st["e"], tuple(r["e"] for r in ring[:: RING // 8]))
 
 
-def _fig14_claims(obs) -> tuple[dict, dict]:
+def _fig14_claims(obs) -> tuple[dict, SlidingPortrait]:
     st = utkin_stats(obs, E0)
     dep = ("ch1.plant", "ch1.utkin_gains", "ch1.e0")
     ts = st["ts"]
@@ -288,7 +289,7 @@ def _fig14_claims(obs) -> tuple[dict, dict]:
                   "gains or solver are given)."),
             depends_on=dep),
     }
-    return rc, dict(t=st["sim"].t, e=st["e"], ts=ts, euler_t=st["euler_t"], euler_e=st["euler_e"])
+    return rc, SlidingPortrait(st["sim"].t, st["e"], ts, st["euler_t"], st["euler_e"])
 
 
 def run() -> ChapterResult:
@@ -297,7 +298,8 @@ def run() -> ChapterResult:
     Returns
     -------
     ChapterResult
-        Chapter ``"ch1"``; ``data["fig1_3"]`` and ``data["fig1_4"]`` hold what the figures draw.
+        Chapter ``"ch1"``; ``data["fig1_3"]`` (an ``ErrorPortrait``) and ``data["fig1_4"]`` (a
+        ``SlidingPortrait``) hold what the figures draw (:mod:`replication.figures.data`).
     """
     t = np.linspace(0.0, T_END, int(round(T_END / H)) + 1)
     lu, ut = luenberger_design(), utkin_design()

@@ -2,12 +2,14 @@
 from __future__ import annotations
 
 from . import style
+from .data import figure_data
 
 THESIS_CAPTION = "Luenberger Observer Error Trajectory"
 
 
 def make(result, out_root, name: str) -> None:
-    """Draw Figure 1.3 from ``result.data["fig1_3"]`` (Chapter 1) and write it with ``style.save``.
+    """Draw Figure 1.3 from ``result.data["fig1_3"]`` (Chapter 1; an :class:`~replication.figures.data.ErrorPortrait`)
+    and write it with ``style.save``.
 
     Parameters
     ----------
@@ -18,10 +20,10 @@ def make(result, out_root, name: str) -> None:
     name : str
         File stem.
     """
-    d = result.data["fig1_3"]
-    t, e = d["t"], d["e"]
+    d = figure_data(result, "fig1_3")
+    t, e = d.t, d.e
     fig, ax = style.figure(1, 2, figsize=(8.0, 3.3), gridspec_kw={"width_ratios": [1.1, 1.4]})
-    for other in d["ring"]:
+    for other in d.ring:
         ax[0].plot(other[:, 0], other[:, 1], color="0.75", lw=0.7)
     ax[0].plot(e[:, 0], e[:, 1], color="C0")
     ax[0].plot([e[0, 0]], [e[0, 1]], "o", color="C0", ms=4)

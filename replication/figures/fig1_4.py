@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import style
+from .data import figure_data
 
 THESIS_CAPTION = "The Utkin Observer Error Trajectory"
 #: the zoom of the last panel: from this long before t_s to this long after (s), and its
@@ -12,7 +13,8 @@ ZOOM_BEFORE, ZOOM_AFTER, ZOOM_HEIGHT = 0.02, 0.1, 3.0
 
 
 def make(result, out_root, name: str) -> None:
-    """Draw Figure 1.4 from ``result.data["fig1_4"]`` (Chapter 1) and write it with ``style.save``.
+    """Draw Figure 1.4 from ``result.data["fig1_4"]`` (Chapter 1; a :class:`~replication.figures.data.SlidingPortrait`)
+    and write it with ``style.save``.
 
     Parameters
     ----------
@@ -23,8 +25,8 @@ def make(result, out_root, name: str) -> None:
     name : str
         File stem.
     """
-    d = result.data["fig1_4"]
-    t, e, ts = d["t"], d["e"], d["ts"]
+    d = figure_data(result, "fig1_4")
+    t, e, ts = d.t, d.e, d.ts
     i = int(np.argmin(np.abs(t - ts)))
     fig, ax = style.figure(1, 3, figsize=(10.0, 3.2))
     ax[0].plot(e[:, 0], e[:, 1], color="C0")
@@ -39,7 +41,7 @@ def make(result, out_root, name: str) -> None:
     ax[1].annotate(f"$t_s$ = {ts:.4f} s", (ts, 0), textcoords="offset points", xytext=(6, 14))
     ax[1].set(xlabel="t [s]", ylabel=r"$e_1$, $e_2$ [-]", title=r"(b) $e_1 \equiv 0$ after $t_s$; $e_2 \to 0$ as $t \to \infty$")
     ax[1].legend(loc="upper right")
-    te, ee = d["euler_t"], d["euler_e"]
+    te, ee = d.euler_t, d.euler_e
     zi = (t > ts - ZOOM_BEFORE) & (t < ts + ZOOM_AFTER)
     ze = (te > ts - ZOOM_BEFORE) & (te < ts + ZOOM_AFTER)
     ax[2].plot(te[ze], ee[ze, 0], color="C3", lw=0.6, label="forward Euler (same h)")
