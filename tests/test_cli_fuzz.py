@@ -29,7 +29,6 @@ from hypothesis import strategies as st
 from replication import campaign
 from replication.__main__ import main
 from replication.families import FAMILIES
-from replication.observers import SPECS
 from replication.tolerances import POLE_RTOL, VERIFY_RTOL
 from strategies import cases
 

@@ -25,6 +25,10 @@ from ._common import (Assumption, ChapterResult, FigureSpec, campaign_line, cond
                       p_rank_finding, sliding_claims)
 from ._iff import TheoremConditions, theorem_record
 
+__all__ = ["DATA", "GAMMA1", "E0", "TAU", "PHI", "u", "system", "plant_simulation", "neutral_chain_root",
+           "theorem_campaign", "thesis_design", "run", "design_claims", "theorem_claims", "rho_of", "findings"]
+
+
 #: §3.4, p. 78: Ẽ, Ã, Ã_d, F̃, B, C̃, L̃ as printed
 DATA = dict(E=[[1, 0], [0, 1]], A=[[-2, 3], [0.5, -4]], Ad=[[1, -0.5], [0, 0]], F=[[2, 1], [0, 0]],
             B=[[1], [1]], C=[[1, 0]], L=[[1, 0], [1, 1]])

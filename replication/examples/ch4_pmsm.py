@@ -69,7 +69,12 @@ ASSUMPTIONS = [
 
 
 def run() -> ChapterResult:
-    """Every claim of Chapter 4 (the drive's under each reading), assumptions, figures and findings."""
+    """Every claim of Chapter 4 (the drive's under each reading), assumptions, figures and findings.
+
+    Returns
+    -------
+    ChapterResult
+    """
     sys_ = ch4_design.system()
     des = ch4_design.design(sys_)
     rc: dict[str, Recomputed] = {}
@@ -144,7 +149,6 @@ def viability_finding(drive_des, primary: dict, v: dict) -> Finding:
     design that passes (:func:`replication.examples.ch4_drive.viability_study`)."""
     th, alt, m = v["threshold"], v["alt_threshold"], v["alt_metrics"]
     E = v["design_E"]
-    sliding = [h["speed"] for h in v["holds"] if not np.isfinite(h["diverged_at_s"]) and h["sliding"]]
     bounded = [h for h in v["holds"] if not np.isfinite(h["diverged_at_s"]) and not h["sliding"]]
     lost = [h for h in v["holds"] if np.isfinite(h["diverged_at_s"])]
     cycle = max((h["speed"] for h in bounded), default=np.nan)

@@ -4,6 +4,9 @@ from __future__ import annotations
 from . import style
 from .data import figure_data
 
+__all__ = ["THESIS_CAPTION", "make"]
+
+
 THESIS_CAPTION = "Luenberger Observer Error Trajectory"
 
 
