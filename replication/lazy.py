@@ -10,11 +10,11 @@ happens at the first attribute access.
 ``scipy.signal`` is a special case: ``place_poles`` lives in its submodule ``_ltisys``, which
 needs scipy.linalg and scipy.interpolate only, but any import of a submodule runs the
 package's ``__init__`` first, and that imports all of scipy.signal (scipy.stats, the windows:
-about 0.4 s of CPU of a design's 0.6 s start-up).  ``lazy_import("scipy.signal",
-via="_ltisys")`` imports that submodule with the package's ``__init__`` deferred
-(:func:`import_deferring_package`): the package module is created from its spec as the
-import system does, and its ``__init__`` runs, in the same module object, the first time the
-package is used for anything but its submodules.  The function objects are those of a plain
+about 0.4 s of CPU, 40 % of the start-up of a design that places poles).
+``lazy_import("scipy.signal", via="_ltisys")`` imports that submodule with the package's
+``__init__`` deferred (:func:`import_deferring_package`): the package module is created from
+its spec as the import system does, and its ``__init__`` runs, in the same module object, the
+first time the package is used for anything but its submodules.  The function objects are those of a plain
 ``import scipy.signal`` (``scipy.signal.place_poles is scipy.signal._ltisys.place_poles``).
 """
 from __future__ import annotations
