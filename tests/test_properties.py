@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 from replication import campaign
 from replication.conditions import Role
 from replication.errors import NotCertified, NumericallyUnreliable, ObserverDoesNotExist
+from replication.families import FAMILIES
 from replication.observers import SPECS, core
 from replication.observers.backends import FloatOps
 from replication.systems import DescriptorSystem, NeutralSystem, UnknownInputSystem
@@ -131,7 +132,7 @@ def stratified(kind: str, families, prop, transform=None) -> None:
 def lipschitz_without_n22(case) -> bool:
     """KIND lipschitz with p − r̃ = 0 crashes (test_properties_special.py::
     test_lipschitz_without_n22_is_designed); the properties leave it to that test."""
-    return case.kind == "lipschitz" and case.system.p == case.r_tilde
+    return FAMILIES[case.kind].lmi and case.system.p == case.r_tilde
 
 
 def summary(title: str, stats: collections.Counter) -> None:
@@ -157,7 +158,7 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
         try:
             d = core.design(spec, s)
         except NotCertified as exc:  # only the LMI of Chapter 5 (sufficient) may fail for a planted system
-            assert kind == "lipschitz" and exc.condition.role is Role.LMI, str(exc)
+            assert FAMILIES[kind].lmi and exc.condition.role is Role.LMI, str(exc)
             stats["LMI infeasible"] += 1
             return
         except NumericallyUnreliable:  # a Jordan block of size >= 3 fails POLE_RTOL: a known bug, xfail
@@ -169,18 +170,18 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
         eig = n22_spectrum(d)
         assert np.all(eig.real < 0)
         assert campaign.multiset_contains(np.linalg.eigvals(case.planted_N22), d.fixed_modes)
-        ind = campaign.independent_detectability(campaign.direct_solution(s, d.r_tilde), d.r_tilde)
+        ind = campaign.independent_detectability(FAMILIES[kind].direct(s, d.r_tilde), d.r_tilde)
         assert ind["exists"]
-        if kind != "lipschitz":  # the LMI strategy does not report fixed modes (d.fixed_modes is empty)
+        if not FAMILIES[kind].lmi:  # the LMI strategy does not report fixed modes (d.fixed_modes is empty)
             assert ind["fixed"] == len(d.fixed_modes), (ind, d.fixed_modes)
         k = s.p - d.r_tilde
-        fixed = ind["fixed"] if kind == "lipschitz" else len(d.fixed_modes)
+        fixed = ind["fixed"] if FAMILIES[kind].lmi else len(d.fixed_modes)
         movable = k - fixed
         stats.update(designs=1, k_ge_1=k >= 1, movable=movable >= 1, movable_ge_2=movable >= 2, fixed=fixed >= 1,
                      redundant=case.redundant, transformed=bool(case.transforms))
         stats[f"p-r~={k}"] += 1
         event(f"p - r~ = {k}, {movable} movable, {fixed} fixed")
-        if kind == "lipschitz" or k == 0:
+        if FAMILIES[kind].lmi or k == 0:
             return
         if defective(d.fixed_modes):
             stats["defective fixed modes: no request"] += 1
@@ -197,7 +198,7 @@ def test_planted_systems_get_verified_observers_at_the_requested_poles(kind):
     assert share(stats, "k_ge_1", "designs") >= MIN_SHARE["k_ge_1"]
     assert share(stats, "movable", "designs") >= MIN_SHARE["movable"]
     assert share(stats, "fixed", "designs") >= MIN_SHARE["fixed"]
-    if kind != "lipschitz":
+    if not FAMILIES[kind].lmi:
         assert share(stats, "poles", "designs") >= MIN_SHARE["poles"]
         assert share(stats, "complex_poles", "movable_ge_2") >= MIN_SHARE["complex_poles"]
 
@@ -213,7 +214,7 @@ def test_a_violated_condition_is_refused_naming_it(kind):
     (``exc.condition.decides and not exc.condition.holds``), and the direct oracle agrees that
     no solution, or no Hurwitz N22, exists."""
     spec = SPECS[kind]
-    families = ("hidden-input", "hidden-mode") + (("lmi-gamma",) if kind == "lipschitz" else ())
+    families = ("hidden-input", "hidden-mode") + tuple(FAMILIES[kind].extra_constructions)
     stats = collections.Counter()
 
     def prop(case, data):
@@ -223,7 +224,7 @@ def test_a_violated_condition_is_refused_naming_it(kind):
         c = info.value.condition
         assert c.decides and not c.holds and c.role is ROLE[case.family], (case.family, c.one_line())
         assert c.label == spec.deciding_labels[c.role]
-        ds = campaign.direct_solution(case.system, case.r_tilde)
+        ds = FAMILIES[case.kind].direct(case.system, case.r_tilde)
         if case.family == "hidden-input":
             assert not ds.solvable
         elif case.family == "hidden-mode":
@@ -252,7 +253,7 @@ def test_every_iff_against_the_direct_solution(kind):
 
     def prop(case, data):
         s, rt = case.system, case.r_tilde
-        ds = campaign.direct_solution(s, rt)
+        ds = FAMILIES[kind].direct(s, rt)
         ind = campaign.independent_detectability(ds, rt)
         conds = core.conditions(spec, s)
         by_label = {c.label: c for c in conds}
@@ -303,7 +304,7 @@ def test_modes_on_or_near_the_axis_are_never_decided_silently(kind):
         except NumericallyUnreliable:
             outcome = "unreliable"
         except NotCertified as exc:  # the LMI (sufficient only) fails reliably: no design, no non-existence claim
-            assert kind == "lipschitz" and exc.condition.role is Role.LMI and exc.condition.reliable
+            assert FAMILIES[kind].lmi and exc.condition.role is Role.LMI and exc.condition.reliable
             outcome = "not certified (LMI)"
         except ObserverDoesNotExist as exc:
             c = exc.condition
@@ -350,7 +351,7 @@ def test_changes_of_basis_preserve_existence_and_the_n22_spectrum(kind):
         assume(not lipschitz_without_n22(case))
         stats.update(drawn=1)
         stats["+".join(case.transforms) or "none"] += 1
-        if kind == "lipschitz":  # the LMI is not invariant (f's Lipschitz constant changes): Condition A is
+        if FAMILIES[kind].lmi:  # the LMI is not invariant (f's Lipschitz constant changes): Condition A is
             before, after = (condition_a(core.conditions(spec, x)) for x in (case.base, case.system))
             assert before == after
             stats["exists" if after == (True, True) else "no observer"] += 1
