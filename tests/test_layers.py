@@ -42,6 +42,8 @@ def area(module: str) -> str:
         return "symbolic"
     if len(parts) == 1:
         return "app"  # the package __init__: its exports are loaded lazily, from anywhere
+    if module == "replication.figures.data":
+        return "base"  # the per-figure dataclasses: the contract examples fill and figures read (numpy only)
     if parts[1] in ("simulate", "observers", "families", "claims", "examples", "figures"):
         return parts[1]
     if parts[1] == "evaluation":
@@ -106,6 +108,7 @@ def test_the_areas_cover_the_packages():
     assert {area(m) for m in MODULES} <= set(ALLOWED)
     assert area("replication.observers.core") == "observers" and area("replication.linalg") == "base"
     assert area("replication.examples.appb.draws") == "examples" and area("replication.pipeline") == "app"
+    assert area("replication.figures.data") == "base" and area("replication.figures.fig1_3") == "figures"
 
 
 @pytest.mark.parametrize("module", sorted(KNOWN_UPWARD))
