@@ -90,8 +90,10 @@ def run_chapters(only=None, progress=None, jobs: int = 1, symbolic=False):
     return (chapters, steps) if symbolic is not False else chapters
 
 
-#: submitted first: the longest tasks (BENCH.md), so that the workers finish at about the same time
-LONGEST_FIRST = ("ch4", "ch2", "ch6", "ch3_theorem2", "ch6_theorem2", "ch6_corollaries", "appc", "ch5")
+#: submitted first, longest first (CPU seconds of a task with its figures, measured one by one): the short
+#: tasks left at the end (the other symbolic modules, the schematics) fill in, so that the workers finish together
+LONGEST_FIRST = ("ch4", "ch5", "beyond", "ch2", "ch6", "appc", "ch2_comparison", "ch3", "ch1", "appb", "ch3_theorem2",
+                 "ch6_theorem2", "ch6_corollaries", "ch4_theorems")
 
 
 def _run(only, progress, jobs, symbolic, draw=None):

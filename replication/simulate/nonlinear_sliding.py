@@ -114,12 +114,25 @@ def phi_functions(M: np.ndarray, kmax: int = 3) -> list[np.ndarray]:
     list of (m, m) arrays
     """
     m = M.shape[0]
-    big = np.zeros(((kmax + 1) * m, (kmax + 1) * m))
+    big = _phi_block(m, kmax).copy()
     big[:m, :m] = M
-    for k in range(kmax):
-        big[k * m:(k + 1) * m, (k + 1) * m:(k + 2) * m] = np.eye(m)
     E = scipy.linalg.expm(big)
     return [E[:m, k * m:(k + 1) * m] for k in range(kmax + 1)]
+
+
+def _phi_block(m: int, kmax: int) -> np.ndarray:
+    """The constant part of :func:`phi_functions`' block matrix (its identity blocks), built once
+    per size: a step then only copies it and writes M into the corner."""
+    key = (m, kmax)
+    if key not in _PHI_BLOCKS:
+        big = np.zeros(((kmax + 1) * m, (kmax + 1) * m))
+        for k in range(kmax):
+            big[k * m:(k + 1) * m, (k + 1) * m:(k + 2) * m] = np.eye(m)
+        _PHI_BLOCKS[key] = big
+    return _PHI_BLOCKS[key]
+
+
+_PHI_BLOCKS: dict = {}
 
 
 class _Problem:
@@ -135,10 +148,13 @@ class _Problem:
         self.K = np.zeros((K.shape[0], m))
         self.K[:, :n] = K
         self.c = c
+        self._c_zero = np.zeros(K.shape[0])
         self.count = {"rhs": 0, "jac": 0, "expm": 0}
 
     def c_at(self, t):
-        return np.zeros(self.K.shape[0]) if self.c is None else np.asarray(self.c(t), dtype=float).reshape(-1)
+        if self.c is None:
+            return self._c_zero  # never written to: callers only add it
+        return np.asarray(self.c(t), dtype=float).reshape(-1)
 
     def F(self, t, X):
         """The (augmented) smooth field at X; t is the time f sees (segment-consistent)."""
@@ -182,17 +198,23 @@ class _Step:
     def __init__(self, prob: _Problem, t, X, F0, J0, h, t_stage):
         self.prob, self.X, self.F0, self.J0, self.h, self.t_stage = prob, X, F0, J0, h, t_stage
         p1, p2, p3 = prob.phis(h * J0)
+        self._p1, self._p2 = p1, p2
         self.hP1, self.h2P3 = h * p1, 2 * h * p3
-        self.base = X + self.hP1 @ F0  # exponential Euler without σ
+        self.base0 = X + self.hP1 @ F0  # exponential Euler without σ
+        self.base = self.base0
         self.B = self.hP1 @ prob.Gamma  # x_{k+1} depends on σ through B σ (+ the stage)
         self.KB = prob.K @ self.B
-        # σ(τ) = σ_c + (τ − h/2) σ' adds ∫_0^h e^{J(h−τ)} Γ (τ − h/2) dτ σ'
-        #       = h² (φ2 − φ1/2)(hJ) Γ σ'
-        self.slopeB = (h * h) * (p2 - 0.5 * p1) @ prob.Gamma
 
     def add_slope(self, slope):
-        """Let σ vary linearly over the step with the known slope (sliding components only)."""
-        self.base = self.base + self.slopeB @ slope
+        """Let σ vary linearly over the step with the known slope (sliding components only):
+        σ(τ) = σ_c + (τ − h/2) σ' adds ∫_0^h e^{J(h−τ)} Γ (τ − h/2) dτ σ' = h² (φ2 − φ1/2)(hJ) Γ σ'."""
+        h = self.h
+        slopeB = (h * h) * (self._p2 - 0.5 * self._p1) @ self.prob.Gamma
+        self.base = self.base0 + slopeB @ slope
+
+    def drop_slope(self):
+        """Back to σ constant over the step (the same φ-functions: no new exponential)."""
+        self.base = self.base0
 
     def correction(self, sigma):
         """2h φ3(hJ) D(U): the third-order correction, for the stage computed with σ."""
@@ -248,18 +270,21 @@ class _Integrator:
         v = J0 @ (G @ dsig)
         return hk ** 3 / 12.0 * (v - G @ (self.KG_pinv @ (K @ v)))
 
-    def attempt(self, t, X, F0, J0, hk, t_seg, on, sigma, s_now, prev):
+    def attempt(self, t, X, F0, J0, hk, t_seg, on, sigma, s_now, prev, st=None):
         """One trial step; returns a dict with kind 'reject' | 'event' | 'step'.
 
         ``prev`` = (mask of components that slid on the previous step, its length, the slope
-        of σ to apply on this step or None).
+        of σ to apply on this step or None); ``st``: this step's φ-functions when already computed.
         """
         prob = self.prob
         K = prob.K
-        st = _Step(prob, t, X, F0, J0, hk, t_seg)
+        if st is None:
+            st = _Step(prob, t, X, F0, J0, hk, t_seg)
         slid, h_prev, slope = prev
         if slope is not None:
             st.add_slope(slope)
+        else:
+            st.drop_slope()
         c_end = prob.c_at(t + hk)
         sig_hold, x_hold, cr_hold = _held(st, on, sigma, np.sign(s_now), K, c_end)
         err = self.err_norm(X, x_hold, cr_hold)
@@ -276,7 +301,7 @@ class _Integrator:
         for _ in range(SIGMA_MAX_ITER):
             a = st.base + cr
             sig_new = solve_sign_inclusion(K @ a + c_end, st.KB)
-            if np.max(np.abs(sig_new - sig_try), initial=0.0) <= SIGMA_ITER_TOL:
+            if _max_abs(sig_new - sig_try) <= SIGMA_ITER_TOL:
                 converged = True
                 break
             sig_try = sig_new
@@ -290,7 +315,7 @@ class _Integrator:
         interior = np.abs(sig_new) < 1 - SIGN_INTERIOR
         if slope is not None and np.any((slope != 0) & ~interior):
             # a component leaves the surface: its σ is ±1 on this step, not σ_c + (τ − h/2) σ'
-            return self.attempt(t, X, F0, J0, hk, t_seg, on, sigma, s_now, (slid, h_prev, None))
+            return self.attempt(t, X, F0, J0, hk, t_seg, on, sigma, s_now, (slid, h_prev, None), st)
         x_new = a + st.B @ sig_new
         v = cr.copy()
         both = slid & on & interior
@@ -338,7 +363,7 @@ def _held(st, on, sigma, sign_off, K, c_end):
     if np.any(on):
         for _ in range(SIGMA_MAX_ITER):
             new = hold_off_surfaces(K @ (st.base + cr) + c_end, st.KB, on, sign_off)
-            done = np.max(np.abs(new - sig), initial=0.0) <= SIGMA_ITER_TOL
+            done = _max_abs(new - sig) <= SIGMA_ITER_TOL
             sig, cr = new, st.correction(new)
             if done:
                 break
@@ -508,6 +533,11 @@ def simulate_nonlinear_sliding(f, Gamma, K, x0, t_end: float, *, jac=None, c=Non
         n_rejected=n_rejected, n_rhs=cnt["rhs"], n_jac=cnt["jac"], n_expm=cnt["expm"], n_events=integ.n_events,
         n_sigma_passes=integ.n_passes, stats={"sigma_unconverged": integ.n_unconverged,
                                                        "stopped_at": stopped})
+
+
+def _max_abs(v) -> float:
+    """max |v_i| (0 for an empty v); the one-surface case without the reduction's overhead."""
+    return abs(float(v[0])) if v.size == 1 else float(np.max(np.abs(v), initial=0.0))
 
 
 def _s_scale(K, X):

@@ -133,6 +133,8 @@ def hold_off_surfaces(a, B, on, sign_off) -> np.ndarray:
     reached off it.
     """
     on = np.asarray(on, dtype=bool)
+    if on.size == 1 and on[0]:  # one surface, reached: the inclusion alone (a + 0.0 as the general rhs below)
+        return solve_sign_inclusion(np.asarray(a, dtype=float) + 0.0, B)
     sig = np.where(on, 0.0, sign_off).astype(float)
     if on.any():
         idx, off = on.nonzero()[0], (~on).nonzero()[0]
