@@ -31,9 +31,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 # ------------------------------------------------------------ shared runs (computed once a session)
 import pytest  # noqa: E402
 
-#: session fixtures that share one worker under xdist (fixture name -> group): the symbolic steps
-#: and the Chapter 3 and 6 runs (about as long together as the Chapter 4 run of test_ch4.py)
-SESSION_GROUPS = {"symbolic_steps": "proofs", "ch3_chapter": "proofs", "ch6_chapter": "proofs"}
+#: session fixtures that share one worker under xdist (fixture name -> group): the symbolic steps and
+#: the chapter runs that tests/test_counterexamples.py needs all together (Chapters 3-6, Appendices B
+#: and C), each computed once for that module and for the chapter's own test module
+SESSION_GROUPS = {name: "proofs" for name in ("symbolic_steps", "ch3_chapter", "ch4_chapter", "ch5_chapter",
+                                              "ch6_chapter", "appb_chapter", "appc_chapter")}
 
 
 def _chapter(cid: str) -> dict:
@@ -63,6 +65,26 @@ def ch3_chapter():
 @pytest.fixture(scope="session")
 def ch6_chapter():
     return _chapter("ch6")
+
+
+@pytest.fixture(scope="session")
+def ch4_chapter():
+    return _chapter("ch4")
+
+
+@pytest.fixture(scope="session")
+def ch5_chapter():
+    return _chapter("ch5")
+
+
+@pytest.fixture(scope="session")
+def appb_chapter():
+    return _chapter("appb")
+
+
+@pytest.fixture(scope="session")
+def appc_chapter():
+    return _chapter("appc")
 
 
 def pytest_collection_modifyitems(config, items):

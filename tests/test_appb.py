@@ -5,7 +5,6 @@ by hand, and hypothesis properties of the decompositions checked with tools inde
 the module's own (sympy Matrix algebra, numpy transfer functions at complex points,
 diagonalisability)."""
 import collections
-import time
 
 import numpy as np
 import pytest
@@ -44,11 +43,10 @@ def teardown_module(module):
 
 
 @pytest.fixture(scope="module")
-def appb_run():
-    t0 = time.perf_counter()
-    res = appb.run()
-    print(f"\n[test_appb] run() took {time.perf_counter() - t0:.2f} s; seeded sample: {res.data['distribution']}")
-    return res, {v.id: v for v in claims.evaluate("appb", res.recomputed)}
+def appb_run(appb_chapter):
+    res = appb_chapter["result"]  # the session's run (tests/conftest.py), shared with test_counterexamples
+    print(f"\n[test_appb] seeded sample: {res.data['distribution']}")
+    return res, {v.id: v for v in appb_chapter["verdicts"]}
 
 
 def _decide(claim_id: str, rc) -> str:

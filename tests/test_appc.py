@@ -25,9 +25,9 @@ EXPECTED = {
 
 
 @pytest.fixture(scope="module")
-def appc_run():
-    res = appc.run()
-    return res, {v.id: v for v in claims.evaluate("appc", res.recomputed)}
+def appc_run(appc_chapter):
+    # the session's run (tests/conftest.py), shared with test_counterexamples
+    return appc_chapter["result"], {v.id: v for v in appc_chapter["verdicts"]}
 
 
 def test_every_claim_is_recomputed_and_decided_as_expected(appc_run):

@@ -6,20 +6,20 @@ import numpy as np
 import pytest
 
 from replication import ObserverDoesNotExist, claims
-from replication.examples import ch4_drive, ch4_pmsm
+from replication.examples import ch4_drive
 from replication.observers import unknown_input
 from replication.simulate import pmsm
 from replication.systems import UnknownInputSystem
 
 
 @pytest.fixture(scope="module")
-def result():
-    return ch4_pmsm.run()
+def result(ch4_chapter):
+    return ch4_chapter["result"]  # the session's run (tests/conftest.py), shared with test_counterexamples
 
 
 @pytest.fixture(scope="module")
-def verdicts(result):
-    return {v.id: v for v in claims.evaluate("ch4", result.recomputed)}
+def verdicts(ch4_chapter):
+    return {v.id: v for v in ch4_chapter["verdicts"]}
 
 
 def test_every_claim_recomputed_and_noted(verdicts):

@@ -17,8 +17,8 @@ SIGMA_DRAWS, SIGMA_SCALE = 200, 100.0
 
 
 @pytest.fixture(scope="module")
-def res():
-    return ex.run()
+def res(ch5_chapter):
+    return ch5_chapter["result"]  # the session's run (tests/conftest.py), shared with test_counterexamples
 
 
 @pytest.fixture(scope="module")

@@ -17,24 +17,19 @@ from replication.claims.derivations import agreements
 
 
 #: the chapters that have counted false statements or data errors (the slow test checks that no other
-#: chapter has any); their verdicts are computed here once (ch3, ch6 and the symbolic steps shared)
+#: chapter has any); their verdicts are the session's (tests/conftest.py), shared with each chapter's tests
 CHECKED = ("ch3", "ch4", "ch5", "ch6", "appb", "appc")
 
 
 @pytest.fixture(scope="module")
-def verdicts(ch3_chapter, ch6_chapter, symbolic_steps):
-    import importlib
-
+def verdicts(ch3_chapter, ch4_chapter, ch5_chapter, ch6_chapter, appb_chapter, appc_chapter, symbolic_steps):
     from replication.claims.derivations import derivation_verdicts
-    from replication.examples import CHAPTERS
 
+    runs = {"ch3": ch3_chapter, "ch4": ch4_chapter, "ch5": ch5_chapter, "ch6": ch6_chapter, "appb": appb_chapter,
+            "appc": appc_chapter}
     out = {}
     for cid in CHECKED:
-        if cid in ("ch3", "ch6"):
-            ver = (ch3_chapter if cid == "ch3" else ch6_chapter)["verdicts"]
-        else:
-            ver = claims.evaluate(cid, importlib.import_module(CHAPTERS[cid]).run().recomputed)
-        out.update({v.id: v for v in ver})
+        out.update({v.id: v for v in runs[cid]["verdicts"]})
     for ver in derivation_verdicts([st.as_dict() for st in symbolic_steps]).values():
         out.update({v.id: v for v in ver})
     return out
