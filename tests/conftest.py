@@ -57,34 +57,18 @@ def symbolic_steps():
     return run_all()
 
 
-@pytest.fixture(scope="session")
-def ch3_chapter():
-    return _chapter("ch3")
+def _session_chapter(cid: str):
+    """The session fixture ``<cid>_chapter``: :func:`_chapter` of ``cid``, computed once."""
+    @pytest.fixture(scope="session", name=f"{cid}_chapter")
+    def chapter():
+        """The chapter's run and verdicts ({"result", "verdicts"}), once per session."""
+        return _chapter(cid)
+
+    return chapter
 
 
-@pytest.fixture(scope="session")
-def ch6_chapter():
-    return _chapter("ch6")
-
-
-@pytest.fixture(scope="session")
-def ch4_chapter():
-    return _chapter("ch4")
-
-
-@pytest.fixture(scope="session")
-def ch5_chapter():
-    return _chapter("ch5")
-
-
-@pytest.fixture(scope="session")
-def appb_chapter():
-    return _chapter("appb")
-
-
-@pytest.fixture(scope="session")
-def appc_chapter():
-    return _chapter("appc")
+ch3_chapter, ch4_chapter, ch5_chapter, ch6_chapter, appb_chapter, appc_chapter = (
+    _session_chapter(cid) for cid in ("ch3", "ch4", "ch5", "ch6", "appb", "appc"))
 
 
 def pytest_collection_modifyitems(config, items):

@@ -13,6 +13,7 @@ right-hand side, so the benchmark cannot hang.
 """
 from __future__ import annotations
 
+import os
 import platform
 import time
 from typing import Mapping
@@ -303,8 +304,10 @@ def markdown(observer: Mapping | None = None, *, observer_label: str = "printed 
     -------
     str
     """
+    load0 = os.getloadavg()[0]
     lines = ["## Benchmark: PMSM drive, 1 pu speed step over 3 s (§4.4.5)", "",
-             f"Machine: {platform.platform()}, Python {platform.python_version()}. Observer: {observer_label}. "
+             f"Machine: {platform.platform()}, Python {platform.python_version()}, load average {load0:.1f} (1 min) "
+             f"at the start: other sessions sharing the machine inflate the wall times. Observer: {observer_label}. "
              f"solve_ivp gets np.sign in the right-hand side and {BUDGET_S:g} s of wall time per run. "
              f"Reference: this integrator with rtol = {REF_RTOL:g}, atol = {REF_ATOL:g}. Δω is the largest "
              "difference of the speed from the reference on the common output grid; max |e_y| is taken after "
