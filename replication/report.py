@@ -67,7 +67,18 @@ KIND_ORDER = ("false statement", "data error", "proof gap", "inconsistency", "ty
 
 
 def page_of(part_id: str) -> str:
-    """The page of a part, relative to REPORT.md's directory."""
+    """The page of a part, relative to REPORT.md's directory.
+
+    Parameters
+    ----------
+    part_id : str
+        A chapter or appendix id (``ch4``, ``appb``, …) or a page name (``errata``).
+
+    Returns
+    -------
+    str
+        ``report/<part_id>.md``.
+    """
     return f"report/{part_id}.md"
 
 
@@ -137,8 +148,8 @@ def all_verdicts(chapters, symbolic_steps) -> dict[str, list[Verdict]]:
 
     Parameters
     ----------
-    chapters : list of dict
-        ``{"result": ChapterResult, "verdicts": [Verdict]}`` per example.
+    chapters : list of replication.pipeline.ChapterRun
+        Per example its ``result`` (ChapterResult) and ``verdicts``.
     symbolic_steps : list of dict or None
 
     Returns
@@ -147,7 +158,7 @@ def all_verdicts(chapters, symbolic_steps) -> dict[str, list[Verdict]]:
     """
     out: dict[str, list[Verdict]] = {}
     for ch in chapters:
-        out.setdefault(ch["result"].chapter, []).extend(ch["verdicts"])
+        out.setdefault(ch.result.chapter, []).extend(ch.verdicts)
     for cid, ver in derivation_verdicts(symbolic_steps or []).items():
         out.setdefault(cid, []).extend(ver)
     return out
@@ -572,8 +583,8 @@ def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaig
 
     Parameters
     ----------
-    chapters : list of dict
-        ``{"result": ChapterResult, "verdicts": [Verdict]}`` per example.
+    chapters : list of replication.pipeline.ChapterRun
+        Per example its ``result`` (ChapterResult) and ``verdicts``.
     symbolic_steps : list of dict or None
         The symbolic re-derivation steps (``symbolic.Step.as_dict()``).
     bench_link : str
@@ -592,7 +603,7 @@ def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaig
         reference that does not resolve (:func:`check_references`).
     """
     by_chapter = all_verdicts(chapters, symbolic_steps)
-    results = [ch["result"] for ch in chapters]
+    results = [ch.result for ch in chapters]
     raw = {FRONT: front_page(by_chapter, results, bench_link)}
     for pid, title, chapter_ids in PARTS:
         raw[page_of(pid)] = part_page(pid, title, chapter_ids, by_chapter, results)
@@ -605,13 +616,36 @@ def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaig
 
 
 def render(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaign: dict | None = None) -> str:
-    """REPORT.md alone (the front page of :func:`render_pages`, which checks every page)."""
+    """REPORT.md alone (the front page of :func:`render_pages`, which checks every page).
+
+    Parameters
+    ----------
+    chapters, symbolic_steps, bench_link, campaign
+        As for :func:`render_pages`.
+
+    Returns
+    -------
+    str
+        The text of REPORT.md.
+    """
     return render_pages(chapters, symbolic_steps, bench_link, campaign)[FRONT]
 
 
 def known_ids(by_chapter, results) -> set[str]:
     """Every id a report may mention: claims (all chapters' files and the derivation steps),
-    assumptions of the chapters run, and the readings."""
+    assumptions of the chapters run, and the readings.
+
+    Parameters
+    ----------
+    by_chapter : dict
+        Chapter id -> the verdicts of its claims.
+    results : list of ChapterResult
+        The chapters run (their assumptions and findings).
+
+    Returns
+    -------
+    set of str
+    """
     ids = {v.id for ver in by_chapter.values() for v in ver}
     from .claims.readings import READINGS
 

@@ -6,6 +6,9 @@ from sympy import Identity, Matrix, MatrixSymbol, ZeroMatrix
 
 from ._core import Outcome, Rule, bmul, grid_shape_errors, grid_zero_test, make_step, mlist, shape_errors
 
+__all__ = ["lyapunov_bound", "lyapunov_step", "lmi_step", "steps"]
+
+
 CH = "ch5"
 m, n, k = sp.symbols("m n k", positive=True, integer=True)  # m = p - p~, n states, k = 2r rows of G2, P2
 
@@ -29,6 +32,7 @@ def lyapunov_bound():
 
 
 def lyapunov_step():
+    """(5.48)-(5.51): Vdot <= e1^T Theta e1 (the derivation step ``ch5.lyapunov``)."""
     o = Outcome()
     o.require(lyapunov_bound(), "e1^T Theta e1 - Vdot = sum of squares + Lipschitz slack")
     return make_step(
@@ -44,6 +48,8 @@ def lyapunov_step():
 
 
 def lmi_step():
+    """(5.20), (5.48)-(5.51): LMI (5.20) from Theta < 0 by the Schur complement (the derivation step
+    ``ch5.lmi_5_20``)."""
     o = Outcome()
     R, F22, T = MatrixSymbol("R", m, m), MatrixSymbol("F22", m, m), MatrixSymbol("T", m, k)
     G2, P1, P2, Z2 = MatrixSymbol("G2", k, m), MatrixSymbol("P1", m, n), MatrixSymbol("P2", k, n), MatrixSymbol("Z2", m, k)

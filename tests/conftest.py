@@ -38,15 +38,16 @@ SESSION_GROUPS = {name: "proofs" for name in ("symbolic_steps", "ch3_chapter", "
                                               "ch6_chapter", "appb_chapter", "appc_chapter")}
 
 
-def _chapter(cid: str) -> dict:
-    """One chapter as ``run_chapters`` gives it: {"result", "verdicts"}."""
+def _chapter(cid: str):
+    """One chapter as ``run_chapters`` gives it: a ``pipeline.ChapterRun`` (result, verdicts)."""
     import importlib
 
     from replication import claims
     from replication.examples import CHAPTERS
+    from replication.pipeline import ChapterRun
 
     res = importlib.import_module(CHAPTERS[cid]).run()
-    return {"result": res, "verdicts": claims.evaluate(cid, res.recomputed)}
+    return ChapterRun(res, claims.evaluate(cid, res.recomputed))
 
 
 @pytest.fixture(scope="session")
@@ -61,7 +62,7 @@ def _session_chapter(cid: str):
     """The session fixture ``<cid>_chapter``: :func:`_chapter` of ``cid``, computed once."""
     @pytest.fixture(scope="session", name=f"{cid}_chapter")
     def chapter():
-        """The chapter's run and verdicts ({"result", "verdicts"}), once per session."""
+        """The chapter's run and verdicts (a ``pipeline.ChapterRun``), once per session."""
         return _chapter(cid)
 
     return chapter

@@ -48,9 +48,9 @@ def teardown_module(module):
 
 @pytest.fixture(scope="module")
 def appb_run(appb_chapter):
-    res = appb_chapter["result"]  # the session's run (tests/conftest.py), shared with test_counterexamples
+    res = appb_chapter.result  # the session's run (tests/conftest.py), shared with test_counterexamples
     print(f"\n[test_appb] seeded sample: {res.data['distribution']}")
-    return res, {v.id: v for v in appb_chapter["verdicts"]}
+    return res, {v.id: v for v in appb_chapter.verdicts}
 
 
 def _decide(claim_id: str, rc) -> str:

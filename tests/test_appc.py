@@ -27,7 +27,7 @@ EXPECTED = {
 @pytest.fixture(scope="module")
 def appc_run(appc_chapter):
     # the session's run (tests/conftest.py), shared with test_counterexamples
-    return appc_chapter["result"], {v.id: v for v in appc_chapter["verdicts"]}
+    return appc_chapter.result, {v.id: v for v in appc_chapter.verdicts}
 
 
 def test_every_claim_is_recomputed_and_decided_as_expected(appc_run):

@@ -14,12 +14,12 @@ from replication.systems import UnknownInputSystem
 
 @pytest.fixture(scope="module")
 def result(ch4_chapter):
-    return ch4_chapter["result"]  # the session's run (tests/conftest.py), shared with test_counterexamples
+    return ch4_chapter.result  # the session's run (tests/conftest.py), shared with test_counterexamples
 
 
 @pytest.fixture(scope="module")
 def verdicts(ch4_chapter):
-    return {v.id: v for v in ch4_chapter["verdicts"]}
+    return {v.id: v for v in ch4_chapter.verdicts}
 
 
 def test_every_claim_recomputed_and_noted(verdicts):
@@ -189,9 +189,9 @@ def check_ch4_claim_rows(rows) -> None:
 def test_claims_rows_carry_readings_and_checked_by(result, verdicts):
     """What ``python -m replication claims --chapter ch4 --format json`` prints (``claims_rows``),
     on this module's run (end to end as a process: test_cli's slow tier)."""
-    from replication.__main__ import claims_rows
+    from replication.pipeline import ChapterRun, claims_rows
 
-    chapter = {"result": result, "verdicts": [verdicts[c.id] for c in claims.load("ch4")]}
+    chapter = ChapterRun(result, [verdicts[c.id] for c in claims.load("ch4")])
     check_ch4_claim_rows(claims_rows([chapter], [], ["ch4"]))
 
 
@@ -232,7 +232,6 @@ def test_printed_intermediate_quantities_come_from_another_model():
     assert fit["reproduces"] and fit["entries"] == 40 and fit["rank"] == len(ch4_design.FIT_PARAMS)
     assert fit["ABD"]["A"] > 1.0  # the printed A is far from it (A[1, 2] = -psi/L_q)
     # its design reproduces the printed F22 to its printed digits, which the printed system's design does not
-    from replication.observers import unknown_input
     from replication.systems import UnknownInputSystem
 
     d = ch4_design.design(UnknownInputSystem.from_matrices(**fit["model"]))

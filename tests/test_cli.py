@@ -153,7 +153,7 @@ CLAIM_KEYS = {"id", "where", "printed", "recomputed", "verdict", "note", "kind",
 
 def test_claims_json_for_ch3(ch3_chapter, symbolic_steps):
     """The rows ``claims --chapter ch3 --format json`` prints (``claims_rows`` on the shared run)."""
-    from replication.__main__ import claims_rows
+    from replication.pipeline import claims_rows
 
     rows = json.loads(json.dumps(claims_rows([ch3_chapter], [s.as_dict() for s in symbolic_steps], ["ch3"])))
     assert rows and all(set(r) == CLAIM_KEYS for r in rows)
@@ -206,7 +206,7 @@ def test_design_descriptor_printed_conditions_hold_but_no_observer(tmp_path):
 
 def test_claims_json_for_ch6(ch6_chapter, symbolic_steps):
     """The rows ``claims --chapter ch6 --format json`` prints (``claims_rows`` on the shared run)."""
-    from replication.__main__ import claims_rows
+    from replication.pipeline import claims_rows
 
     rows = json.loads(json.dumps(claims_rows([ch6_chapter], [s.as_dict() for s in symbolic_steps], ["ch6"])))
     ids = {r["id"] for r in rows}
@@ -315,7 +315,7 @@ def test_lipschitz_feasible_returns_a_rechecked_certificate(tmp_path):
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     cert = out["stabilisation"]["certificate"]
-    R, T = np.array(cert["R"], dtype=float), np.array(cert["T"], dtype=float)
+    R = np.array(cert["R"], dtype=float)
     assert np.min(np.linalg.eigvalsh(R)) > 0 and cert["max_eig_M"] < 0
     M = {k: np.array(v, dtype=float) for k, v in out["observer"].items()}
     A, C = np.array(ROBOT["A"], float), np.array(ROBOT["C"], float)

@@ -29,7 +29,7 @@ def verdicts(ch3_chapter, ch4_chapter, ch5_chapter, ch6_chapter, appb_chapter, a
             "appc": appc_chapter}
     out = {}
     for cid in CHECKED:
-        out.update({v.id: v for v in runs[cid]["verdicts"]})
+        out.update({v.id: v for v in runs[cid].verdicts})
     for ver in derivation_verdicts([st.as_dict() for st in symbolic_steps]).values():
         out.update({v.id: v for v in ver})
     return out
@@ -73,11 +73,11 @@ def test_every_false_statement_has_its_counterexample_rechecked(verdicts):
 def test_no_other_chapter_has_a_false_statement_or_data_error():
     """The whole report (every chapter, run as ``replicate`` runs them): its counted false statements and
     data errors all belong to the chapters the tests above check."""
-    from replication.__main__ import run_chapters
+    from replication.pipeline import run_chapters
     from replication.report import all_verdicts
 
-    chapters, steps = run_chapters(None, symbolic=True)
-    found = {cid for cid, ver in all_verdicts(chapters, steps).items() for v in ver
+    run = run_chapters(None, symbolic=True)
+    found = {cid for cid, ver in all_verdicts(run.chapters, run.steps).items() for v in ver
              if v.counted and v.verdict == claims.ERRATUM and v.erratum_kind in ("false statement", "data error")}
     assert found <= set(CHECKED), sorted(found - set(CHECKED))
 
@@ -101,7 +101,7 @@ def _ch5_thm2(w):
 
     s = ex.robot("z234", w["gain"])
     N, J, E, P, H, G, K = (np.asarray(w[k], dtype=float) for k in ("N", "J", "E", "P", "H", "G", "K_surface"))
-    n, p = s.n, s.p
+    n = s.n
     M = np.linalg.pinv(np.vstack([s.C, s.L]))
 
     def f_state(x):

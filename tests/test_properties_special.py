@@ -16,7 +16,8 @@ from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 from replication import campaign, linalg
-from replication.errors import InvalidSystem, NotCertified, NumericallyUnreliable, ObserverDoesNotExist
+from replication.errors import InvalidSystem, NotCertified
+from replication.families import FAMILIES
 from replication.observers import SPECS, core, darouach, lipschitz, unknown_input
 from replication.observers import descriptor_corollaries as cor
 from replication.observers.partition import partition_L
@@ -83,14 +84,14 @@ def test_sliding_reaches_the_surface_within_the_theorem1_bound_and_the_error_van
         assume(case.r_tilde >= 1 and s.p > case.r_tilde)  # (for lipschitz, p - r~ = 0 crashes: xfail below)
         d0 = core.design(spec, s)
         k = s.p - case.r_tilde
-        poles = None if kind == "lipschitz" else data.draw(requested_poles([complex(z) for z in d0.fixed_modes], k))
+        poles = None if FAMILIES[kind].lmi else data.draw(requested_poles([complex(z) for z in d0.fixed_modes], k))
         assume(poles is None or not defective(d0.fixed_modes))
         e0 = np.array(data.draw(st.lists(st.integers(-2, 2), min_size=s.p, max_size=s.p)), dtype=float)
         assume(np.any(e0[:case.r_tilde]))
         Nb0 = d0.error_equation()[0]
         # g far above the drift: reaching takes t ~ |e_y(0)|/g <= 1/(4|N|), during which e grows by e^(1/4) at most
         g = 4.0 * (1.0 + np.linalg.norm(Nb0, 2) * np.linalg.norm(e0))
-        d = core.design(spec, s, sliding_gain=g, **({} if kind == "lipschitz" else {"poles": poles}))
+        d = core.design(spec, s, sliding_gain=g, **({} if FAMILIES[kind].lmi else {"poles": poles}))
         Nb, B = d.error_equation()
         rt = d.r_tilde
         K = np.hstack([np.eye(rt), np.zeros((rt, s.p - rt))])
@@ -209,7 +210,7 @@ def test_chapter6_corollaries_as_printed_and_as_corrected():
         s = campaign.draw_unknown_input_form(DrawSource(data.draw), case_no, deficient)
         part = partition_L(s.L, s.C)
         rt = part.r_tilde
-        ds = campaign.direct_solution(s.with_L(part.Q @ s.L), rt)  # the oracle needs L in the form (6.9)
+        ds = FAMILIES["descriptor"].direct(s.with_L(part.Q @ s.L), rt)  # the oracle needs L in the form (6.9)
         ind = campaign.independent_detectability(ds, rt)
         assume(ind["reliable"])
         exists = ind["exists"]
@@ -324,7 +325,7 @@ def test_the_lipschitz_design_reports_no_fixed_modes_even_when_there_are():
     s = LipschitzSystem.from_matrices([[-2.0, 0], [0, -1.0]], [[1], [0]], [[1.0, 0]], np.eye(2), 0.01)
     d = lipschitz.design(s)
     assert d.fixed_modes == ()
-    ind = campaign.independent_detectability(campaign.direct_solution(s, d.r_tilde), d.r_tilde)
+    ind = campaign.independent_detectability(FAMILIES["lipschitz"].direct(s, d.r_tilde), d.r_tilde)
     assert ind["fixed"] == 1 and abs(ind["fixed_modes"][0] + 1) < 1e-9
     assert np.any(np.abs(d.n22_eigenvalues + 1) < 1e-9)
 

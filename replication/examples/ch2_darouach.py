@@ -13,12 +13,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import direct, random_systems
+from .. import random_systems
 from ..claims import Recomputed
+from ..conditions import Role
+from ..families import FAMILIES
 from ..formatting import fmt_matrix, fmt_num
 from ..observers import darouach
 from ..systems import LinearSystem
 from ._common import Assumption, campaign_line
+from ._iff import TheoremConditions, theorem_record
 
 __all__ = ["EXAMPLE", "POLE", "ASSUMPTIONS", "example_system", "hand_family_residual", "example_claims",
            "lemma_campaign", "lemma_claims", "closed_loop_claim"]
@@ -37,19 +40,41 @@ ASSUMPTIONS = [
 
 
 def example_system() -> LinearSystem:
-    """The hand-derived example of the module docstring."""
+    """The hand-derived example of the module docstring.
+
+    Returns
+    -------
+    LinearSystem
+    """
     return LinearSystem.from_matrices(**EXAMPLE)
 
 
 def hand_family_residual(d) -> float:
     """Distance of a design from the hand-derived family: e2 = −(1 + N), J1 = (2 + N) e1 − e2,
-    J2 = −e1 + (3 + N) e2 (module docstring)."""
+    J2 = −e1 + (3 + N) e2 (module docstring).
+
+    Parameters
+    ----------
+    d : ObserverDesign
+        A design of :func:`example_system` (p = 1).
+
+    Returns
+    -------
+    float
+        The largest deviation from the family's three equations.
+    """
     N, (e1, e2), (j1, j2) = d.N[0, 0], d.E[0], d.J[0]
     return float(max(abs(e2 + 1 + N), abs(j1 - ((2 + N) * e1 - e2)), abs(j2 - (-e1 + (3 + N) * e2))))
 
 
 def example_claims() -> dict[str, Recomputed]:
-    """ch2.darouach_example: the design at N = −3 lies in the hand-derived family and verifies."""
+    """ch2.darouach_example: the design at N = −3 lies in the hand-derived family and verifies.
+
+    Returns
+    -------
+    dict[str, Recomputed]
+        Claim id -> its recomputed value.
+    """
     s = example_system()
     d = darouach.design(s, poles=[POLE])
     fam = hand_family_residual(d)
@@ -65,7 +90,8 @@ def lemma_campaign(seed: int = SEED, count: int = COUNT) -> dict:
     """Lemma 1 on random systems: printed (2.36)/(2.37) vs the deciding forms (2.41),
     (2.38)-(2.39) and the direct solution of (2.14a), (2.14c)."""
     rng = np.random.default_rng(seed)
-    tally = {"systems": 0, "(2.36) holds": 0, "(2.37) holds": 0}
+    c1, c2 = (darouach.SPEC.thesis_labels[role] for role in (Role.SOLVABILITY, Role.DETECTABILITY))
+    tally = {"systems": 0, f"{c1} holds": 0, f"{c2} holds": 0}
     bad = {"solv": [], "det": [], "iff": []}
     while tally["systems"] < count:
         n = int(rng.integers(2, 5))
@@ -75,16 +101,15 @@ def lemma_campaign(seed: int = SEED, count: int = COUNT) -> dict:
             continue
         s = LinearSystem.from_matrices(s.A, s.B, s.C, s.L)
         tally["systems"] += 1
-        c = {x.label: x.holds for x in darouach.conditions(s)}
-        dd = direct.linear_direct(s)
-        tally["(2.36) holds"] += c["(2.36)"]
-        tally["(2.37) holds"] += c["(2.37)"]
-        if c["(2.36)"] != c["(2.41)"] or c["(2.36)"] != dd.solvable:
+        named = TheoremConditions.of(darouach.SPEC, s)
+        rec = theorem_record(named, FAMILIES[darouach.SPEC.kind].direct(s, 0), 0)  # no sliding part: r~ = 0
+        tally[f"{c1} holds"] += named.printed(Role.SOLVABILITY).holds
+        tally[f"{c2} holds"] += named.printed(Role.DETECTABILITY).holds
+        if not rec["solvability"]:
             bad["solv"].append(s)
-        if c["(2.36)"] and c["(2.37)"] != c["(2.38)-(2.39)"]:
+        if rec["detectability"] is False:
             bad["det"].append(s)
-        hur = dd.hurwitz_n22_exists(0)
-        if hur is not None and (c["(2.36)"] and c["(2.37)"]) != hur:
+        if rec["iff"] is False:
             bad["iff"].append(s)
     return dict(tally=tally, bad=bad)
 
@@ -107,7 +132,12 @@ def lemma_claims(camp: dict) -> dict[str, Recomputed]:
 
 
 def closed_loop_claim() -> Recomputed:
-    """(2.31): with u = ẑ the closed loop [x; e] has the eigenvalues of A + B L and of N."""
+    """(2.31): with u = ẑ the closed loop [x; e] has the eigenvalues of A + B L and of N.
+
+    Returns
+    -------
+    Recomputed
+    """
     s = example_system()
     d = darouach.design(s, poles=[POLE])
     A, B, C, L = s.A, s.B, s.C, s.L
