@@ -22,8 +22,10 @@ __all__ = ["ChapterRun", "Run", "Replicated", "LONGEST_FIRST", "chapters_to_run"
            "write_review", "claims", "claims_rows", "claims_rows_by_chapter", "claims_cache_key", "cached_rows",
            "store_claims", "progress_line"]
 
-#: submitted first: the longest tasks (BENCH.md), so that the workers finish at about the same time
-LONGEST_FIRST = ("ch4", "ch2", "ch6", "ch3_theorem2", "ch6_theorem2", "ch6_corollaries", "appc", "ch5")
+#: submitted first, longest first (CPU seconds of a task with its figures, measured one by one): the short
+#: tasks left at the end (the other symbolic modules, the schematics) fill in, so that the workers finish together
+LONGEST_FIRST = ("ch4", "ch5", "beyond", "ch2", "ch6", "appc", "ch2_comparison", "ch3", "ch1", "appb", "ch3_theorem2",
+                 "ch6_theorem2", "ch6_corollaries", "ch4_theorems")
 
 
 @dataclass(frozen=True)

@@ -31,9 +31,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 # ------------------------------------------------------------ shared runs (computed once a session)
 import pytest  # noqa: E402
 
-#: session fixtures that share one worker under xdist (fixture name -> group): the symbolic steps
-#: and the Chapter 3 and 6 runs (about as long together as the Chapter 4 run of test_ch4.py)
-SESSION_GROUPS = {"symbolic_steps": "proofs", "ch3_chapter": "proofs", "ch6_chapter": "proofs"}
+#: session fixtures that share one worker under xdist (fixture name -> group): the symbolic steps and
+#: the chapter runs that tests/test_counterexamples.py needs all together (Chapters 3-6, Appendices B
+#: and C), each computed once for that module and for the chapter's own test module
+SESSION_GROUPS = {name: "proofs" for name in ("symbolic_steps", "ch3_chapter", "ch4_chapter", "ch5_chapter",
+                                              "ch6_chapter", "appb_chapter", "appc_chapter")}
 
 
 def _chapter(cid: str):
@@ -56,14 +58,18 @@ def symbolic_steps():
     return run_all()
 
 
-@pytest.fixture(scope="session")
-def ch3_chapter():
-    return _chapter("ch3")
+def _session_chapter(cid: str):
+    """The session fixture ``<cid>_chapter``: :func:`_chapter` of ``cid``, computed once."""
+    @pytest.fixture(scope="session", name=f"{cid}_chapter")
+    def chapter():
+        """The chapter's run and verdicts (a ``pipeline.ChapterRun``), once per session."""
+        return _chapter(cid)
+
+    return chapter
 
 
-@pytest.fixture(scope="session")
-def ch6_chapter():
-    return _chapter("ch6")
+ch3_chapter, ch4_chapter, ch5_chapter, ch6_chapter, appb_chapter, appc_chapter = (
+    _session_chapter(cid) for cid in ("ch3", "ch4", "ch5", "ch6", "appb", "appc"))
 
 
 def pytest_collection_modifyitems(config, items):
