@@ -46,8 +46,8 @@ mutants: $(STAMP)
 # Until issue 19's final whole-tree pass (ruff format, ruff check --fix, then the long strings by hand),
 # LINT_DEFERRED rules are not enforced and the format is not checked; that pass sets LINT_DEFERRED to
 # nothing and LINT_FORMAT to yes (`make lint LINT_DEFERRED= LINT_FORMAT=yes` shows what it has left).
-LINT_DEFERRED ?= I001,E501,E702,UP037,UP033
-LINT_FORMAT ?= no
+LINT_DEFERRED ?= E501,E702
+LINT_FORMAT ?= yes
 .PHONY: lint
 lint: $(STAMP)
 	$(PY) -m ruff check $(if $(LINT_DEFERRED),--ignore $(LINT_DEFERRED))

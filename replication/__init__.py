@@ -20,6 +20,7 @@ first use (PEP 562), so ``import replication`` stays cheap for the command line.
   is the module of :class:`~replication.conditions.Condition`).
 * ``python -m replication`` — the command line (see the README).
 """
+
 import os as _os
 import sys as _sys
 
@@ -51,21 +52,44 @@ from .errors import InvalidSystem, NotCertified, NumericallyUnreliable, Observer
 
 #: public name -> the module it is loaded from on first use
 _LAZY = {
-    **dict.fromkeys(["LinearSystem", "NeutralSystem", "UnknownInputSystem", "LipschitzSystem", "DescriptorSystem"],
-                    ".systems"),
+    **dict.fromkeys(
+        ["LinearSystem", "NeutralSystem", "UnknownInputSystem", "LipschitzSystem", "DescriptorSystem"], ".systems"
+    ),
     **dict.fromkeys(["design", "exact_design", "verify"], ".observers.core"),
     **dict.fromkeys(["SPECS"], ".observers"),
     **dict.fromkeys(["ObserverDesign"], ".observers.record"),
 }
 #: the designs by kind: the chapter modules of :mod:`replication.observers`
-_KIND_MODULES = {"darouach": ".observers.darouach", "neutral": ".observers.neutral",
-                 "unknown_input": ".observers.unknown_input", "lipschitz": ".observers.lipschitz",
-                 "descriptor": ".observers.descriptor"}
+_KIND_MODULES = {
+    "darouach": ".observers.darouach",
+    "neutral": ".observers.neutral",
+    "unknown_input": ".observers.unknown_input",
+    "lipschitz": ".observers.lipschitz",
+    "descriptor": ".observers.descriptor",
+}
 
-__all__ = ["ReplicationError", "InvalidSystem", "ObserverDoesNotExist", "NumericallyUnreliable", "NotCertified",
-           "LinearSystem", "NeutralSystem", "UnknownInputSystem", "LipschitzSystem", "DescriptorSystem",
-           "darouach", "neutral", "unknown_input", "lipschitz", "descriptor", "SPECS",
-           "design", "exact_design", "verify", "ObserverDesign"]
+__all__ = [
+    "ReplicationError",
+    "InvalidSystem",
+    "ObserverDoesNotExist",
+    "NumericallyUnreliable",
+    "NotCertified",
+    "LinearSystem",
+    "NeutralSystem",
+    "UnknownInputSystem",
+    "LipschitzSystem",
+    "DescriptorSystem",
+    "darouach",
+    "neutral",
+    "unknown_input",
+    "lipschitz",
+    "descriptor",
+    "SPECS",
+    "design",
+    "exact_design",
+    "verify",
+    "ObserverDesign",
+]
 __version__ = "0.1.0"
 
 

@@ -15,6 +15,7 @@ fails; JSON still printed).  No traceback reaches the user.
 This module only parses and dispatches: ``design``/``conditions`` to :mod:`replication.design_cli`,
 ``replicate``/``claims`` to :mod:`replication.pipeline`.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,9 @@ def cmd_design(args) -> int:
     from .design_cli import design_outcome, load_system
 
     spec, system, opts = load_system(args.kind, args.system, exact=args.exact)
-    return _emit(design_outcome(args.kind, spec, system, opts, exact=args.exact, printed_forms=args.printed_forms),
-                 args.format)
+    return _emit(
+        design_outcome(args.kind, spec, system, opts, exact=args.exact, printed_forms=args.printed_forms), args.format
+    )
 
 
 def cmd_conditions(args) -> int:
@@ -79,9 +81,12 @@ def print_claims_table(rows) -> None:
     w = max(len(r["id"]) for r in rows) if rows else 10
     for r in rows:
         kind = r["erratum_kind"] or r["differs_kind"]
-        print(f"{r['id']:<{w}}  {r['verdict'] + (f' ({kind})' if kind else ''):<13}  printed {r['printed']}  "
-              f"recomputed {r['recomputed']}" + (f"\n{'':<{w}}  note: {r['note']}" if r["note"] else "")
-              + "".join(f"\n{'':<{w}}  under {o['reading']}: {o['verdict']}" for o in r["readings"]))
+        print(
+            f"{r['id']:<{w}}  {r['verdict'] + (f' ({kind})' if kind else ''):<13}  printed {r['printed']}  "
+            f"recomputed {r['recomputed']}"
+            + (f"\n{'':<{w}}  note: {r['note']}" if r["note"] else "")
+            + "".join(f"\n{'':<{w}}  under {o['reading']}: {o['verdict']}" for o in r["readings"])
+        )
 
 
 # ------------------------------------------------------------------ parser
@@ -106,42 +111,84 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     from .design_cli import help_epilog
 
-    p = _Parser(prog="python -m replication", formatter_class=argparse.RawDescriptionHelpFormatter,
-                description="Replication suite and observer design tool for N. Nikraz (2008), Sliding Mode Functional "
-                            "Observers.\nEach command has its own --help (design --help lists the kinds, the keys of "
-                            "a system file and the exit statuses).")
+    p = _Parser(
+        prog="python -m replication",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Replication suite and observer design tool for N. Nikraz (2008), Sliding Mode Functional "
+        "Observers.\nEach command has its own --help (design --help lists the kinds, the keys of "
+        "a system file and the exit statuses).",
+    )
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser, metavar="COMMAND")
     r = sub.add_parser("replicate", help="recompute every chapter, figures and REPORT.md")
     r.add_argument("--only", help="comma-separated chapters, e.g. ch3,ch6")
-    r.add_argument("--stage", choices=("all", "figures", "report"), default="all",
-                   help="all (default): chapters, figures and REPORT.md; figures: figures only; report: REPORT.md "
-                        "without drawing figures")
+    r.add_argument(
+        "--stage",
+        choices=("all", "figures", "report"),
+        default="all",
+        help="all (default): chapters, figures and REPORT.md; figures: figures only; report: REPORT.md "
+        "without drawing figures",
+    )
     r.add_argument("--out", help="directory to write REPORT.md and figures/ into (default: the current directory)")
-    r.add_argument("--jobs", type=_positive_int, help="worker processes (default: the number of cores, at most 4); "
-                   "the output does not depend on it")
-    for name, what in (("design", "design an observer for your own system (a JSON file)"),
-                       ("conditions", "evaluate every existence condition for your own system (a JSON file)")):
-        d = sub.add_parser(name, help=what, description=what[0].upper() + what[1:] + ".",
-                           epilog=help_epilog(name), formatter_class=argparse.RawDescriptionHelpFormatter)
-        d.add_argument("kind", metavar="KIND", help="the system class: darouach, neutral, unknown-input, lipschitz "
-                                                    "or descriptor (below)")
-        d.add_argument("--system", required=True, metavar="FILE.json",
-                       help="JSON object with the matrices under the thesis' letters (keys below)")
-        d.add_argument("--exact", action="store_true", help="read the numbers exactly as typed and decide every "
-                       "condition in exact rational arithmetic too; the exact decision decides")
-        d.add_argument("--format", choices=("json", "text"), default="json",
-                       help="json (default): the machine format, every key; text: a summary of about 60 lines")
+    r.add_argument(
+        "--jobs",
+        type=_positive_int,
+        help="worker processes (default: the number of cores, at most 4); the output does not depend on it",
+    )
+    for name, what in (
+        ("design", "design an observer for your own system (a JSON file)"),
+        ("conditions", "evaluate every existence condition for your own system (a JSON file)"),
+    ):
+        d = sub.add_parser(
+            name,
+            help=what,
+            description=what[0].upper() + what[1:] + ".",
+            epilog=help_epilog(name),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        d.add_argument(
+            "kind",
+            metavar="KIND",
+            help="the system class: darouach, neutral, unknown-input, lipschitz or descriptor (below)",
+        )
+        d.add_argument(
+            "--system",
+            required=True,
+            metavar="FILE.json",
+            help="JSON object with the matrices under the thesis' letters (keys below)",
+        )
+        d.add_argument(
+            "--exact",
+            action="store_true",
+            help="read the numbers exactly as typed and decide every "
+            "condition in exact rational arithmetic too; the exact decision decides",
+        )
+        d.add_argument(
+            "--format",
+            choices=("json", "text"),
+            default="json",
+            help="json (default): the machine format, every key; text: a summary of about 60 lines",
+        )
         if name == "design":
-            d.add_argument("--printed-forms", action="store_true",
-                           help="also evaluate the thesis' printed and equivalent condition forms (printed_forms)")
+            d.add_argument(
+                "--printed-forms",
+                action="store_true",
+                help="also evaluate the thesis' printed and equivalent condition forms (printed_forms)",
+            )
     c = sub.add_parser("claims", help="list the claims with computed verdicts")
     c.add_argument("--chapter", help="comma-separated chapters, e.g. ch4 (default: all)")
-    c.add_argument("--format", choices=("table", "json"), default="table",
-                   help="table (default): one line a claim; json: every field")
-    c.add_argument("--no-cache", action="store_true",
-                   help="recompute even if the claims cache holds rows for this package and environment (the "
-                        "cache is keyed on a hash of the package files and installed versions, so it is never "
-                        "stale; replicate and claims write it)")
+    c.add_argument(
+        "--format",
+        choices=("table", "json"),
+        default="table",
+        help="table (default): one line a claim; json: every field",
+    )
+    c.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="recompute even if the claims cache holds rows for this package and environment (the "
+        "cache is keyed on a hash of the package files and installed versions, so it is never "
+        "stale; replicate and claims write it)",
+    )
     return p
 
 

@@ -6,6 +6,7 @@ cost against three thin SVDs of Σ on planted systems of growing size (every kin
 sliding-mode integrator against ``solve_ivp``, and (when present) the PMSM closed-loop run
 and the Chapter 5 LMI solves.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -20,8 +21,17 @@ from .observers import SPECS
 from .observers.backends import FloatOps
 from .outputs import write_text
 
-__all__ = ["SIZES", "SEED", "design_scaling", "cli_design_scaling", "replicate_timing", "claims_timing", "SECTIONS",
-           "replace_section", "main"]
+__all__ = [
+    "SIZES",
+    "SEED",
+    "design_scaling",
+    "cli_design_scaling",
+    "replicate_timing",
+    "claims_timing",
+    "SECTIONS",
+    "replace_section",
+    "main",
+]
 
 
 #: sizes n of the design-scaling table
@@ -58,13 +68,18 @@ def design_scaling() -> str:
     """Design time vs three thin SVDs of Σ, per kind and size (best of a few runs)."""
     from .observers import core
 
-    lines = ["## Design cost against three SVDs of Σ", "",
-             "Planted systems with an observer by construction (`replication.families`: p = 3, r~ = 1 (0 for darouach), "
-             "r = n/2; lipschitz with gamma = 1e-3). "
-             "Design: `replication.observers.core.design` with the chapter's spec (existence conditions in their "
-             "deciding form, Z2 by pole placement or, for lipschitz, the LMI; self-verification). Reference: three `numpy.linalg.svd(Sigma, "
-             "full_matrices=False)` of the same Σ. Best of 3 runs (1 for n ≥ 256).", "",
-             "| kind | n | Σ | design [s] | 3 SVDs of Σ [s] | ratio | verified |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "## Design cost against three SVDs of Σ",
+        "",
+        "Planted systems with an observer by construction (`replication.families`: p = 3, r~ = 1 (0 for darouach), "
+        "r = n/2; lipschitz with gamma = 1e-3). "
+        "Design: `replication.observers.core.design` with the chapter's spec (existence conditions in their "
+        "deciding form, Z2 by pole placement or, for lipschitz, the LMI; self-verification). Reference: three `numpy.linalg.svd(Sigma, "
+        "full_matrices=False)` of the same Σ. Best of 3 runs (1 for n ≥ 256).",
+        "",
+        "| kind | n | Σ | design [s] | 3 SVDs of Σ [s] | ratio | verified |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for kind, spec in SPECS.items():
         rng = np.random.default_rng([SEED, len(kind)])
         for n in SIZES:
@@ -76,8 +91,10 @@ def design_scaling() -> str:
             t_svd = _best_of(lambda: [np.linalg.svd(S, full_matrices=False) for _ in range(3)], rep)
             d = holder["d"]
             ok = "yes" if not isinstance(d, str) and d.verification.ok else f"NO: {d}"
-            lines.append(f"| {kind} | {n} | {S.shape[0]}×{S.shape[1]} | {t_design:.3f} | {t_svd:.3f} | "
-                         f"{t_design / t_svd:.2f} | {ok} |")
+            lines.append(
+                f"| {kind} | {n} | {S.shape[0]}×{S.shape[1]} | {t_design:.3f} | {t_svd:.3f} | "
+                f"{t_design / t_svd:.2f} | {ok} |"
+            )
     lines += ["", "Target (issue 7): within 5× of three SVDs of Σ at n = 256 and 512.", ""]
     return "\n".join(lines)
 
@@ -116,8 +133,12 @@ def _cli_once(args: list, out=None) -> tuple[float, float, object]:
     t0 = time.perf_counter()
     try:
         with open(out or os.devnull, "w") as sink:
-            rc = subprocess.run([sys.executable, "-m", "replication", *args], stdout=sink, stderr=subprocess.DEVNULL,
-                                timeout=CLI_TIMEOUT).returncode
+            rc = subprocess.run(
+                [sys.executable, "-m", "replication", *args],
+                stdout=sink,
+                stderr=subprocess.DEVNULL,
+                timeout=CLI_TIMEOUT,
+            ).returncode
     except subprocess.TimeoutExpired:
         return float("inf"), float("inf"), "timeout"
     wall = time.perf_counter() - t0
@@ -138,8 +159,13 @@ def _cli_paired(args: list, small: list, repeat: int, out=None) -> dict:
         base.append(b[:2])
         diff.append(c - b[1])
     med = lambda xs: float(np.median(xs))  # noqa: E731
-    return {"rc": rc, "wall": med([w for w, _ in big]), "cpu": med([c for _, c in big]),
-            "start_cpu": med([c for _, c in base]), "beyond": med(diff)}
+    return {
+        "rc": rc,
+        "wall": med([w for w, _ in big]),
+        "cpu": med([c for _, c in big]),
+        "start_cpu": med([c for _, c in base]),
+        "beyond": med(diff),
+    }
 
 
 def _svd_seconds(S, repeat: int) -> tuple[float, float]:
@@ -196,10 +222,15 @@ def _cli_row(kind: str, spec, n: int, p: int, tmp: str, small: list) -> str:
     r = _cli_paired(["design", kind, "--system", path], small, CLI_REPEAT, out=answer)
     head = f"| {kind} | {n} | {p} | {S.shape[0]}×{S.shape[1]} | {os.path.getsize(path) / 1e6:.1f} |"
     if r["rc"] == "timeout":
-        return head + f" — | — | — | — | > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {CLI_TIMEOUT / svd_wall:.0f} (wall) | timeout |"
+        return (
+            head
+            + f" — | — | — | — | > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {CLI_TIMEOUT / svd_wall:.0f} (wall) | timeout |"
+        )
     read, design, write = _in_process(kind, path)
-    return (head + f" {os.path.getsize(answer) / 1e6:.1f} | {read:.2f} | {design:.2f} | {write:.2f} | {r['wall']:.2f} | "
-            f"{r['cpu']:.2f} | {r['beyond']:.2f} | {svd_cpu:.2f} | {r['beyond'] / svd_cpu:.2f} | {r['rc']} |")
+    return (
+        head + f" {os.path.getsize(answer) / 1e6:.1f} | {read:.2f} | {design:.2f} | {write:.2f} | {r['wall']:.2f} | "
+        f"{r['cpu']:.2f} | {r['beyond']:.2f} | {svd_cpu:.2f} | {r['beyond'] / svd_cpu:.2f} | {r['rc']} |"
+    )
 
 
 def cli_design_scaling(kinds=None) -> str:
@@ -210,24 +241,28 @@ def cli_design_scaling(kinds=None) -> str:
     import tempfile
 
     kinds = kinds or tuple(SPECS)
-    lines = ["## The design through the command line", "",
-             "`python -m replication design KIND --system FILE.json` as a user runs it (a fresh process, the system "
-             "file written as JSON by the benchmark, the answer's JSON written to a file), on planted systems "
-             "(r = n/2, r~ = 1, 0 for darouach; lipschitz with gamma = 1e-3); single-threaded BLAS. Times are CPU "
-             "seconds (user + sys of the process), which other load on the machine inflates less than the wall time "
-             f"(shown beside). Each row is {CLI_REPEAT} runs, each right after a run of the same command on a planted "
-             "system of the same kind with n = 8, p = 3 (*start-up*: interpreter, the imports of the kind's path, a "
-             "design that costs milliseconds); *beyond start-up* is the median of the pairs' CPU differences, *CPU* "
-             "the median of the row's runs. Reference: three `numpy.linalg.svd(Sigma, full_matrices=False)` of the "
-             "same Σ in this process (best of 2, CPU); *ratio* = beyond start-up / that. *read*, *design* and "
-             "*write* are the CLI's three steps timed in this process (CPU, best of 2): `design_cli.load_system` "
-             "(parse and check the file), `design_outcome` (deciding conditions, design, self-verification, reaching "
-             "region) and `render` (the answer's JSON). Reading and writing grow with the data and the answer "
-             "(n² and p·n numbers: parsing and printing a double costs about 0.4 µs each), the SVDs of Σ as n³: "
-             "at n = 256 with p = n/4 they alone are several times three SVDs of an n × n Σ.", "",
-             "| kind | n | p | Σ | file [MB] | answer [MB] | read [s] | design [s] | write [s] | wall [s] | CPU [s] "
-             "| CPU beyond start-up [s] | 3 SVDs of Σ, CPU [s] | ratio | exit |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "## The design through the command line",
+        "",
+        "`python -m replication design KIND --system FILE.json` as a user runs it (a fresh process, the system "
+        "file written as JSON by the benchmark, the answer's JSON written to a file), on planted systems "
+        "(r = n/2, r~ = 1, 0 for darouach; lipschitz with gamma = 1e-3); single-threaded BLAS. Times are CPU "
+        "seconds (user + sys of the process), which other load on the machine inflates less than the wall time "
+        f"(shown beside). Each row is {CLI_REPEAT} runs, each right after a run of the same command on a planted "
+        "system of the same kind with n = 8, p = 3 (*start-up*: interpreter, the imports of the kind's path, a "
+        "design that costs milliseconds); *beyond start-up* is the median of the pairs' CPU differences, *CPU* "
+        "the median of the row's runs. Reference: three `numpy.linalg.svd(Sigma, full_matrices=False)` of the "
+        "same Σ in this process (best of 2, CPU); *ratio* = beyond start-up / that. *read*, *design* and "
+        "*write* are the CLI's three steps timed in this process (CPU, best of 2): `design_cli.load_system` "
+        "(parse and check the file), `design_outcome` (deciding conditions, design, self-verification, reaching "
+        "region) and `render` (the answer's JSON). Reading and writing grow with the data and the answer "
+        "(n² and p·n numbers: parsing and printing a double costs about 0.4 µs each), the SVDs of Σ as n³: "
+        "at n = 256 with p = n/4 they alone are several times three SVDs of an n × n Σ.",
+        "",
+        "| kind | n | p | Σ | file [MB] | answer [MB] | read [s] | design [s] | write [s] | wall [s] | CPU [s] "
+        "| CPU beyond start-up [s] | 3 SVDs of Σ, CPU [s] | ratio | exit |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     startup, load0 = {}, os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
         bare = [_cli_once(["design", "--help"]) for _ in range(CLI_REPEAT)]
@@ -240,23 +275,30 @@ def cli_design_scaling(kinds=None) -> str:
             for n, p in rows:
                 lines.append(_cli_row(kind, spec, n, p, tmp, small))
     help_wall, help_cpu = (float(np.median([r[i] for r in bare])) for i in (0, 1))
-    lines += ["", f"Start-up, CPU (wall) [s], median of {CLI_REPEAT} runs: `design --help` {help_cpu:.2f} "
-              f"({help_wall:.2f}); the n = 8 design: " +
-              ", ".join(f"{k} {v[1]:.2f} ({v[0]:.2f})" for k, v in startup.items()) + ". Target (issue 18, items 3 "
-              "and 4): beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s. sympy, cvxpy, matplotlib "
-              "and scipy.signal are imported only when used (tests/test_cli_speed.py): `scipy.signal.place_poles` "
-              "is imported from its submodule without the rest of scipy.signal (`lazy.import_deferring_package`: "
-              "scipy.stats and the windows alone cost about 0.4 s of CPU), and cvxpy (about 1 s with the scipy.stats "
-              "it imports) only by the Lipschitz LMI, which the lipschitz start-up includes.", "",
-              f"A row that exceeds {CLI_TIMEOUT:g} s is stopped. Lipschitz with p = n/4 is the Condition C LMI, "
-              "already in its smallest equivalent form (`lipschitz.reduced_blocks`): a semidefinite program in R "
-              "((p - r~) × (p - r~)), T (p - r~ columns by rank [G2 P2]) and β1, β2, whose matrix has order "
-              "2(p - r~) + rank [G2 P2], solved twice (the maximum margin, then the least-norm certificate); its "
-              "interior-point steps, not the CLI path, are the cost there.", "",
-              f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} on {os.cpu_count()} cores, in one run "
-              f"of `python -m replication.bench --only cli`; 1-minute load average {load0[0]:.1f} at the start, "
-              f"{os.getloadavg()[0]:.1f} at the end (other sessions share the machine: the wall times are inflated "
-              "by it, the CPU times less).", ""]
+    lines += [
+        "",
+        f"Start-up, CPU (wall) [s], median of {CLI_REPEAT} runs: `design --help` {help_cpu:.2f} "
+        f"({help_wall:.2f}); the n = 8 design: "
+        + ", ".join(f"{k} {v[1]:.2f} ({v[0]:.2f})" for k, v in startup.items())
+        + ". Target (issue 18, items 3 "
+        "and 4): beyond start-up within 5× three SVDs of Σ; start-up within 0.6 s. sympy, cvxpy, matplotlib "
+        "and scipy.signal are imported only when used (tests/test_cli_speed.py): `scipy.signal.place_poles` "
+        "is imported from its submodule without the rest of scipy.signal (`lazy.import_deferring_package`: "
+        "scipy.stats and the windows alone cost about 0.4 s of CPU), and cvxpy (about 1 s with the scipy.stats "
+        "it imports) only by the Lipschitz LMI, which the lipschitz start-up includes.",
+        "",
+        f"A row that exceeds {CLI_TIMEOUT:g} s is stopped. Lipschitz with p = n/4 is the Condition C LMI, "
+        "already in its smallest equivalent form (`lipschitz.reduced_blocks`): a semidefinite program in R "
+        "((p - r~) × (p - r~)), T (p - r~ columns by rank [G2 P2]) and β1, β2, whose matrix has order "
+        "2(p - r~) + rank [G2 P2], solved twice (the maximum margin, then the least-norm certificate); its "
+        "interior-point steps, not the CLI path, are the cost there.",
+        "",
+        f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} on {os.cpu_count()} cores, in one run "
+        f"of `python -m replication.bench --only cli`; 1-minute load average {load0[0]:.1f} at the start, "
+        f"{os.getloadavg()[0]:.1f} at the end (other sessions share the machine: the wall times are inflated "
+        "by it, the CPU times less).",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -285,18 +327,28 @@ def replicate_timing(jobs=(1, 2)) -> str:
     import os
     import tempfile
 
-    lines = ["## `make replicate`", "",
-             f"`python -m replication replicate --out DIR --jobs N` on this machine ({os.cpu_count()} cores), .venv "
-             "already installed. Per-stage times are the progress lines the command prints (a stage's time is the "
-             "task's own run time; with N > 1 the tasks overlap). CPU is user + system of every process of the run: "
-             "the figure that does not depend on the load; the wall time does.", ""]
+    lines = [
+        "## `make replicate`",
+        "",
+        f"`python -m replication replicate --out DIR --jobs N` on this machine ({os.cpu_count()} cores), .venv "
+        "already installed. Per-stage times are the progress lines the command prints (a stage's time is the "
+        "task's own run time; with N > 1 the tasks overlap). CPU is user + system of every process of the run: "
+        "the figure that does not depend on the load; the wall time does.",
+        "",
+    ]
     for n in jobs:
         with tempfile.TemporaryDirectory() as d:
             load = _load()
             wall, cpu, p = _timed_run(["replicate", "--out", d, "--jobs", str(n)])
         status = "ok" if p.returncode == 0 else f"exit {p.returncode}"
-        lines += [f"**--jobs {n}: {wall:.1f} s wall, {cpu:.1f} s CPU ({status}; {load} at the start).**", "",
-                  "```", p.stderr.strip(), "```", ""]
+        lines += [
+            f"**--jobs {n}: {wall:.1f} s wall, {cpu:.1f} s CPU ({status}; {load} at the start).**",
+            "",
+            "```",
+            p.stderr.strip(),
+            "```",
+            "",
+        ]
     return "\n".join(lines)
 
 
@@ -305,11 +357,18 @@ def claims_timing() -> str:
     ``replicate`` runs above have just written (replication/claims_cache.py)."""
     from .examples import CHAPTERS
 
-    lines = ["## `claims --chapter X` from the cache", "",
-             "Each chapter's rows as the replicate runs above stored them (`replication/claims_cache.py`; the key is "
-             "a hash of the package files and installed versions, so a hit is the rows this code computes). A miss "
-             "costs the chapter's run (its line above) plus its derivation steps.", "",
-             f"{_load()} at the start.", "", "| chapter | wall s | CPU s | served from the cache |", "|---|---|---|---|"]
+    lines = [
+        "## `claims --chapter X` from the cache",
+        "",
+        "Each chapter's rows as the replicate runs above stored them (`replication/claims_cache.py`; the key is "
+        "a hash of the package files and installed versions, so a hit is the rows this code computes). A miss "
+        "costs the chapter's run (its line above) plus its derivation steps.",
+        "",
+        f"{_load()} at the start.",
+        "",
+        "| chapter | wall s | CPU s | served from the cache |",
+        "|---|---|---|---|",
+    ]
     for cid in CHAPTERS:
         wall, cpu, p = _timed_run(["claims", "--chapter", cid, "--format", "json"])
         hit = "yes" if p.returncode == 0 and "read from" in p.stderr else f"no (exit {p.returncode})"
@@ -376,10 +435,19 @@ def main(argv=None) -> int:
         return 0
     from .simulate import bench as integrator
 
-    parts = ["# Benchmarks", "",
-             "Generated by `make bench` (`python -m replication.bench`). Machine-dependent; not part of REPORT.md.", "",
-             f"Machine: {platform.platform()}, Python {platform.python_version()}, {time.strftime('%Y-%m-%d')}.", "",
-             replicate_timing(), claims_timing(), design_scaling(), cli_design_scaling(), integrator.markdown()]
+    parts = [
+        "# Benchmarks",
+        "",
+        "Generated by `make bench` (`python -m replication.bench`). Machine-dependent; not part of REPORT.md.",
+        "",
+        f"Machine: {platform.platform()}, Python {platform.python_version()}, {time.strftime('%Y-%m-%d')}.",
+        "",
+        replicate_timing(),
+        claims_timing(),
+        design_scaling(),
+        cli_design_scaling(),
+        integrator.markdown(),
+    ]
     parts += [_module_section(module) for module in SECTION_MODULES]
     text = "\n".join(parts)
     write_text("BENCH.md", text)

@@ -19,6 +19,7 @@ code and environment that wrote it.  Entries live in ``$NIKRAZ_REPLICATION_CACHE
 one JSON file a chapter; entries of other keys are left alone (another checkout may use them)
 and can be deleted at any time.  An unreadable entry counts as a miss and is rewritten.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -53,8 +54,9 @@ def _package_roots() -> list[Path]:
 
 def _hash_tree(h, root: Path) -> None:
     """Every file under ``root`` but compiled bytecode, in sorted path order, path and content."""
-    for path in sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts
-                       and p.suffix != ".pyc"):
+    for path in sorted(
+        p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"
+    ):
         rel = path.relative_to(root.parent).as_posix().encode()
         data = path.read_bytes()
         h.update(b"%d:%s%d:" % (len(rel), rel, len(data)))
@@ -166,5 +168,7 @@ def store_rows(key: str, rows_by_chapter: dict, whole_run: bool = False) -> None
     if whole_run:
         items[_ALL] = list(rows_by_chapter)
     for name, value in items.items():
-        write_text(_entry(key, name), json.dumps({"key": key, "name": name, "value": value}, ensure_ascii=False,
-                                                 allow_nan=False))
+        write_text(
+            _entry(key, name),
+            json.dumps({"key": key, "name": name, "value": value}, ensure_ascii=False, allow_nan=False),
+        )

@@ -12,6 +12,7 @@ Builders below evaluate the shapes that occur in the thesis: a constant rank equ
 (4.48)), detectability of a pair ((3.51), (6.52)), and solvability of X Σ = Ψ2 read off
 one SVD of Σ (the form every design uses).
 """
+
 from __future__ import annotations
 
 import enum
@@ -20,14 +21,24 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import linalg
-from .lazy import lazy_import
 from .formatting import fmt_complex
+from .lazy import lazy_import
 from .tolerances import RANK_RTOL, RELIABLE_MARGIN
 
 sp = lazy_import("sympy")
 
-__all__ = ["Role", "Form", "Condition", "rank_equality", "crhp_rank_equality", "detectable", "solvability",
-           "theorem2_conditions", "discrete", "region_text"]
+__all__ = [
+    "Role",
+    "Form",
+    "Condition",
+    "rank_equality",
+    "crhp_rank_equality",
+    "detectable",
+    "solvability",
+    "theorem2_conditions",
+    "discrete",
+    "region_text",
+]
 
 
 class Role(enum.Enum):
@@ -114,8 +125,18 @@ class Condition:
         return f"{self.label} {self.description}: {verdict}{ranks}{extra}"
 
 
-def rank_equality(label: str, description: str, lhs, rhs, *, lhs_exact=None, rhs_exact=None, rtol=None,
-                  role: Role = Role.SOLVABILITY, form: Form = Form.PRINTED) -> Condition:
+def rank_equality(
+    label: str,
+    description: str,
+    lhs,
+    rhs,
+    *,
+    lhs_exact=None,
+    rhs_exact=None,
+    rtol=None,
+    role: Role = Role.SOLVABILITY,
+    form: Form = Form.PRINTED,
+) -> Condition:
     """rank(lhs) = rank(rhs), with margin = the smaller of the two rank margins.
 
     Parameters
@@ -143,12 +164,36 @@ def rank_equality(label: str, description: str, lhs, rhs, *, lhs_exact=None, rhs
         agree = "agree" if (el, er) == (dl.rank, dr.rank) else "DISAGREE"
         detail += f"; exact ranks {el} vs {er} ({agree} with float)"
     margin = min(dl.margin, dr.margin)
-    return Condition(label, description, dl.rank == dr.rank, dl.rank, dr.rank, margin, detail, exact, role, form,
-                     margin >= RELIABLE_MARGIN)
+    return Condition(
+        label,
+        description,
+        dl.rank == dr.rank,
+        dl.rank,
+        dr.rank,
+        margin,
+        detail,
+        exact,
+        role,
+        form,
+        margin >= RELIABLE_MARGIN,
+    )
 
 
-def crhp_rank_equality(label: str, description: str, X, Y, rhs, *, X_exact=None, Y_exact=None, rhs_exact=None,
-                       rtol=None, role: Role = Role.DETECTABILITY, form: Form = Form.PRINTED, domain=None) -> Condition:
+def crhp_rank_equality(
+    label: str,
+    description: str,
+    X,
+    Y,
+    rhs,
+    *,
+    X_exact=None,
+    Y_exact=None,
+    rhs_exact=None,
+    rtol=None,
+    role: Role = Role.DETECTABILITY,
+    form: Form = Form.PRINTED,
+    domain=None,
+) -> Condition:
     """rank(sX − Y) = rank(rhs) for all s with Re s ≥ 0 (rhs constant in s).
 
     Decided at the finite candidate set of :func:`linalg.pencil_rank_drop_candidates`
@@ -183,7 +228,9 @@ def crhp_rank_equality(label: str, description: str, X, Y, rhs, *, X_exact=None,
         parts.append("LHS rank drops at s = " + ", ".join(fmt_complex(z) for z in pd.drops))
     parts.append(f"{len(pd.candidates)} {region} candidate point(s) examined")
     if pd.near_axis:
-        parts.append("rank-drop candidate(s) within the near-axis band: " + ", ".join(fmt_complex(z) for z in pd.near_axis))
+        parts.append(
+            "rank-drop candidate(s) within the near-axis band: " + ", ".join(fmt_complex(z) for z in pd.near_axis)
+        )
     exact = None
     if X_exact is not None and Y_exact is not None and rhs_exact is not None:
         exact, text = _exact_crhp(X_exact, Y_exact, rhs_exact, domain)
@@ -194,8 +241,9 @@ def crhp_rank_equality(label: str, description: str, X, Y, rhs, *, X_exact=None,
     if not reliable and exact is not None:  # a fragile float decision settled over the rationals
         holds, reliable = exact, True
         parts.append("the floating-point decision is fragile: settled by the exact one")
-    return Condition(label, description, holds, pd.normal_rank, dr.rank, margin, "; ".join(parts), exact, role, form,
-                     reliable)
+    return Condition(
+        label, description, holds, pd.normal_rank, dr.rank, margin, "; ".join(parts), exact, role, form, reliable
+    )
 
 
 def _exact_crhp(X_exact, Y_exact, rhs_exact, domain=None) -> tuple[bool | None, str]:
@@ -209,14 +257,27 @@ def _exact_crhp(X_exact, Y_exact, rhs_exact, domain=None) -> tuple[bool | None, 
     else:
         exact = None  # candidates in the closed RHP: decided in floating point only (see detail)
     region, test = ("Re s >= 0", "Routh-Hurwitz") if domain is None else (domain.region_text, _exact_test(domain))
-    text = (f"exact: normal rank {rho}, RHS rank {er}, "
-            + (f"no possible rank drop with {region} ({test} on the exact candidate polynomial)"
-               if crhp_free else f"candidate polynomial of degree {dpoly.degree()} has roots with {region}"))
+    text = f"exact: normal rank {rho}, RHS rank {er}, " + (
+        f"no possible rank drop with {region} ({test} on the exact candidate polynomial)"
+        if crhp_free
+        else f"candidate polynomial of degree {dpoly.degree()} has roots with {region}"
+    )
     return exact, text
 
 
-def detectable(label: str, description: str, F, G, rtol=None, *, F_exact=None, G_exact=None,
-               role: Role = Role.DETECTABILITY, form: Form = Form.DECIDING, domain=None) -> Condition:
+def detectable(
+    label: str,
+    description: str,
+    F,
+    G,
+    rtol=None,
+    *,
+    F_exact=None,
+    G_exact=None,
+    role: Role = Role.DETECTABILITY,
+    form: Form = Form.DECIDING,
+    domain=None,
+) -> Condition:
     """Detectability of (F, G) by PBH at the closed-RHP eigenvalues of F.
 
     With ``F_exact``/``G_exact`` it is also decided exactly
@@ -242,26 +303,37 @@ def detectable(label: str, description: str, F, G, rtol=None, *, F_exact=None, G
     """
     domain = discrete(domain)
     d = linalg.detectability(F, G, rtol) if domain is None else domain.detectability(F, G, rtol)
-    region, stable, boundary = (("Re >= 0", "Hurwitz", "the imaginary axis") if domain is None else
-                                (domain.region_text, domain.stable_name, "the stability boundary"))
+    region, stable, boundary = (
+        ("Re >= 0", "Hurwitz", "the imaginary axis")
+        if domain is None
+        else (domain.region_text, domain.stable_name, "the stability boundary")
+    )
     k = np.asarray(F).shape[0]
     if d.unobservable:
         detail = f"unobservable modes with {region}: " + ", ".join(fmt_complex(z) for z in d.unobservable)
     elif d.closed_rhp_eigenvalues:
-        detail = ("closed-RHP" if domain is None else f"{region}") + " eigenvalues " + ", ".join(
-            fmt_complex(z) for z in d.closed_rhp_eigenvalues) + " are observable"
+        detail = (
+            ("closed-RHP" if domain is None else f"{region}")
+            + " eigenvalues "
+            + ", ".join(fmt_complex(z) for z in d.closed_rhp_eigenvalues)
+            + " are observable"
+        )
     else:
         detail = f"F is {stable}"
     if d.near_axis:
         detail += f"; unobservable mode(s) too close to {boundary} to decide: " + ", ".join(
-            fmt_complex(z) for z in d.near_axis)
+            fmt_complex(z) for z in d.near_axis
+        )
     exact = None
     if F_exact is not None and G_exact is not None:
         exact, poly = (linalg.exact_detectability if domain is None else domain.exact_detectability)(F_exact, G_exact)
         test = "Routh-Hurwitz" if domain is None else _exact_test(domain)
-        detail += ("; exact: observable" if poly.degree() <= 0 else
-                   f"; exact: unobservable part has characteristic polynomial {poly.as_expr()}, "
-                   f"{stable if exact else 'not ' + stable} ({test})")
+        detail += (
+            "; exact: observable"
+            if poly.degree() <= 0
+            else f"; exact: unobservable part has characteristic polynomial {poly.as_expr()}, "
+            f"{stable if exact else 'not ' + stable} ({test})"
+        )
     rk = min((c.rank for c in d.checks), default=k)
     return Condition(label, description, d.detectable, rk, k, d.margin, detail, exact, role, form, d.reliable)
 
@@ -303,8 +375,16 @@ def _exact_test(domain) -> str:
     return "bilinear map and Routh-Hurwitz" if domain.is_discrete else "Routh-Hurwitz"
 
 
-def solvability(label: str, description: str, factor: linalg.SVDFactor, Psi2, *, exact=None,
-                role: Role = Role.SOLVABILITY, form: Form = Form.DECIDING) -> Condition:
+def solvability(
+    label: str,
+    description: str,
+    factor: linalg.SVDFactor,
+    Psi2,
+    *,
+    exact=None,
+    role: Role = Role.SOLVABILITY,
+    form: Form = Form.DECIDING,
+) -> Condition:
     """rank [Σ; Ψ2] = rank Σ, read off one SVD of Σ: Ψ2 (I − Σ⁺Σ) = 0.
 
     In exact arithmetic rank [Σ; Ψ2] = rank Σ + rank(Ψ2 (I − Σ⁺Σ)), so the condition is
@@ -338,8 +418,10 @@ def solvability(label: str, description: str, factor: linalg.SVDFactor, Psi2, *,
     m_off = (tol / worst if worst > 0 else float("inf")) if holds else worst / tol
     margin = min(factor.decision.margin, m_off)
     rs = factor.rank
-    detail = (f"Sigma {factor.decision.describe()}; part of Psi2 outside the row space of Sigma: "
-              f"largest singular value {worst:.3g} vs tol {tol:.2g}")
+    detail = (
+        f"Sigma {factor.decision.describe()}; part of Psi2 outside the row space of Sigma: "
+        f"largest singular value {worst:.3g} vs tol {tol:.2g}"
+    )
     ex = None
     if exact is not None:
         S_x, P_x = exact
@@ -347,12 +429,22 @@ def solvability(label: str, description: str, factor: linalg.SVDFactor, Psi2, *,
         ex = er_s == er_a
         agree = "agree" if (er_a, er_s) == (rs + extra, rs) else "DISAGREE"
         detail += f"; exact ranks {er_a} vs {er_s} ({agree} with float)"
-    return Condition(label, description, holds, rs + extra, rs, margin, detail, ex, role, form,
-                     margin >= RELIABLE_MARGIN)
+    return Condition(
+        label, description, holds, rs + extra, rs, margin, detail, ex, role, form, margin >= RELIABLE_MARGIN
+    )
 
 
-def theorem2_conditions(b, bx, labels, what, *, l2row_in_condition2: bool = False, rtol=None,
-                        forms=(Form.PRINTED, Form.PRINTED), domain=None) -> list[Condition]:
+def theorem2_conditions(
+    b,
+    bx,
+    labels,
+    what,
+    *,
+    l2row_in_condition2: bool = False,
+    rtol=None,
+    forms=(Form.PRINTED, Form.PRINTED),
+    domain=None,
+) -> list[Condition]:
     """Theorem 2's Conditions 1 and 2 in the printed shape of every chapter, from row
     blocks ``core``, ``L2A`` = [L2 A …], ``L2row`` = [L2 0 …] and the pencil row
     s·``sX`` + ``s0`` = [sL2 − L2 A … −L2 …]:
@@ -399,8 +491,19 @@ def theorem2_conditions(b, bx, labels, what, *, l2row_in_condition2: bool = Fals
         erhs, elhs1, eX, eY = parts(bx, sp.Matrix.vstack, sp.zeros)
         kw1 = dict(lhs_exact=elhs1, rhs_exact=erhs)
         kw2 = dict(X_exact=eX, Y_exact=eY, rhs_exact=erhs)
-    c1 = rank_equality(labels[0], f"Theorem 2 Condition 1 ({what})", lhs1, rhs, rtol=rtol, role=Role.SOLVABILITY,
-                       form=forms[0], **kw1)
-    c2 = crhp_rank_equality(labels[1], region_text(f"Theorem 2 Condition 2 ({what}), for all Re s >= 0", domain), X, Y,
-                            rhs, rtol=rtol, role=Role.DETECTABILITY, form=forms[1], domain=domain, **kw2)
+    c1 = rank_equality(
+        labels[0], f"Theorem 2 Condition 1 ({what})", lhs1, rhs, rtol=rtol, role=Role.SOLVABILITY, form=forms[0], **kw1
+    )
+    c2 = crhp_rank_equality(
+        labels[1],
+        region_text(f"Theorem 2 Condition 2 ({what}), for all Re s >= 0", domain),
+        X,
+        Y,
+        rhs,
+        rtol=rtol,
+        role=Role.DETECTABILITY,
+        form=forms[1],
+        domain=domain,
+        **kw2,
+    )
     return [c1, c2]

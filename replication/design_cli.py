@@ -11,6 +11,7 @@ Floating point is used unless ``--exact``; the printed, equivalent and corrected
 forms are evaluated only by ``conditions`` or ``design --printed-forms`` (the design needs
 only the deciding forms, and the printed pencils dominate the cost at large n).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -24,34 +25,48 @@ from .conditions import Role
 from .errors import InvalidSystem, NotCertified, NumericallyUnreliable, ObserverDoesNotExist
 from .formatting import fmt_complex, fmt_num, to_json, unicode_math
 
-__all__ = ["COMMON_OPTIONS", "OPTION_HELP", "EXIT_STATUS", "Outcome", "help_epilog", "load_system", "design_outcome",
-           "conditions_outcome", "render", "to_plain", "dumps", "existence"]
+__all__ = [
+    "COMMON_OPTIONS",
+    "OPTION_HELP",
+    "EXIT_STATUS",
+    "Outcome",
+    "help_epilog",
+    "load_system",
+    "design_outcome",
+    "conditions_outcome",
+    "render",
+    "to_plain",
+    "dumps",
+    "existence",
+]
 
 #: option keys every KIND accepts in the system file (besides its matrices and scalars)
 COMMON_OPTIONS = ("poles", "Z1", "Z2", "tol", "sliding_gain", "Gamma1", "initial_error_bound")
 #: the time-domain keys: "dt" (the system is discrete-time), "sample" (sample a continuous one)
 TIME_KEYS = ("dt", "sample")
 #: options that have a meaning in continuous time only, and why (refused together with a time key)
-CONTINUOUS_ONLY = {"initial_error_bound": "the reaching region of Theorem 1's reaching condition is a continuous-time "
-                                          "statement; a discrete-time switching law has a quasi-sliding band instead "
-                                          "(replication.simulate.discrete_sliding)"}
+CONTINUOUS_ONLY = {
+    "initial_error_bound": "the reaching region of Theorem 1's reaching condition is a continuous-time "
+    "statement; a discrete-time switching law has a quasi-sliding band instead "
+    "(replication.simulate.discrete_sliding)"
+}
 #: what each option means and its default (for --help and the README)
 OPTION_HELP = {
     "poles": "the wanted spectrum of N22, all p - r~ eigenvalues including the fixed modes; a complex pair as "
-             "[re, im]. Default: the fixed modes are kept and the movable ones placed at -1, -2, ...",
+    "[re, im]. Default: the fixed modes are kept and the movable ones placed at -1, -2, ...",
     "Z1": "r~ x k free parameter of the first rows (k = rows of Sigma). Default: 0",
     "Z2": "(p - r~) x k: fixes N22 = F22 - Z2 G2 instead of placing poles (checked, not trusted). Default: placed",
     "tol": "relative rank tolerance in [1e-12, 1e-2]. Default: 1e-10",
     "sliding_gain": "g > 0: the stabilising Gamma1 = -g I (Ch. 3, 6) or +g I (Ch. 4, 5). Default: 1",
     "Gamma1": "a full r~ x r~ sliding gain instead of sliding_gain (checked to be stabilising)",
     "initial_error_bound": "rho > 0: also report the smallest sliding gain that guarantees reaching the surface from "
-                           "every initial error |e(0)| <= rho (continuous time only)",
+    "every initial error |e(0)| <= rho (continuous time only)",
     "dt": "h > 0: the matrices are those of the discrete-time system x[k+1] = A x[k] + ... with sample time h "
-          "(python-control's dt > 0): N22 Schur, poles inside the unit disk, default exp(-dt), exp(-2 dt), ... "
-          "Not for KIND neutral. Default: continuous time",
-    "sample": "{\"dt\": h, \"method\": \"zoh\"}: sample the continuous system with a zero-order hold first "
-              "(scipy.signal.cont2discrete; the output reports it) and design in discrete time. darouach, "
-              "unknown-input, descriptor",
+    "(python-control's dt > 0): N22 Schur, poles inside the unit disk, default exp(-dt), exp(-2 dt), ... "
+    "Not for KIND neutral. Default: continuous time",
+    "sample": '{"dt": h, "method": "zoh"}: sample the continuous system with a zero-order hold first '
+    "(scipy.signal.cont2discrete; the output reports it) and design in discrete time. darouach, "
+    "unknown-input, descriptor",
 }
 #: exit status → meaning (the README's table, --help)
 EXIT_STATUS = {
@@ -65,8 +80,13 @@ EXIT_STATUS = {
 
 
 #: where each KIND's system is stated (for --help)
-_WHERE = {"darouach": "§2.2.3", "neutral": "Ch. 3 (3.1)", "unknown-input": "Ch. 4 (4.1)", "lipschitz": "Ch. 5 (5.1)",
-          "descriptor": "Ch. 6 (6.2)/(6.1)"}
+_WHERE = {
+    "darouach": "§2.2.3",
+    "neutral": "Ch. 3 (3.1)",
+    "unknown-input": "Ch. 4 (4.1)",
+    "lipschitz": "Ch. 5 (5.1)",
+    "descriptor": "Ch. 6 (6.2)/(6.1)",
+}
 #: the scalar keys' meaning (for --help)
 _SCALARS = {"gamma": "the Lipschitz constant of Condition B (5.19)"}
 
@@ -98,8 +118,10 @@ def help_epilog(command: str) -> str:
             continue
         lines.append(f"  {code}  {what}")
     if command == "conditions":
-        lines.append("  (conditions exits 0 whenever the conditions were evaluated: read observer_exists, certified "
-                     "and all_hold)")
+        lines.append(
+            "  (conditions exits 0 whenever the conditions were evaluated: read observer_exists, certified "
+            "and all_hold)"
+        )
     return "\n".join(lines)
 
 
@@ -154,14 +176,18 @@ def load_system(kind: str, path: str, exact: bool = False):
     missing = [k for k in needed if k not in data]
     unknown = sorted(set(data) - allowed)
     if "gamma" in unknown and "gamma" not in spec.scalar_keys:
-        raise InvalidSystem("gamma: only KIND lipschitz takes gamma (its Lipschitz constant); the sliding gain is "
-                            "sliding_gain or a full Gamma1")
+        raise InvalidSystem(
+            "gamma: only KIND lipschitz takes gamma (its Lipschitz constant); the sliding gain is "
+            "sliding_gain or a full Gamma1"
+        )
     if unknown:
         k = unknown[0]
         more = f" (and {len(unknown) - 1} more)" if len(unknown) > 1 else ""
         tail = f"; missing {', '.join(missing)}" if missing else ""
-        raise InvalidSystem(f"unknown key {inputs.show_key(k, 30)}{_suggest(k, allowed)}{more}{tail}; KIND {kind} "
-                            f"takes {', '.join(needed)} (options: see design --help)")
+        raise InvalidSystem(
+            f"unknown key {inputs.show_key(k, 30)}{_suggest(k, allowed)}{more}{tail}; KIND {kind} "
+            f"takes {', '.join(needed)} (options: see design --help)"
+        )
     if missing:
         raise InvalidSystem(f"missing {', '.join(missing)} (KIND {kind} needs {', '.join(needed)})")
     floats, exacts = {}, {}
@@ -188,15 +214,18 @@ def _time_domain(spec, data, inputs):
     if not given:
         return None, None
     if len(given) == 2:
-        raise InvalidSystem("dt and sample: give dt (the matrices are already discrete-time) or sample (a continuous "
-                            "system to be sampled), not both")
+        raise InvalidSystem(
+            "dt and sample: give dt (the matrices are already discrete-time) or sample (a continuous "
+            "system to be sampled), not both"
+        )
     key = given[0]
     if spec.no_discrete_form:
         raise InvalidSystem(f"{key}: KIND {spec.kind} has no discrete-time form: {spec.no_discrete_form}")
     clash = [k for k in CONTINUOUS_ONLY if k in data]
     if clash:
-        raise InvalidSystem(f"{clash[0]}: continuous time only, but {key} makes the system discrete-time: "
-                            f"{CONTINUOUS_ONLY[clash[0]]}")
+        raise InvalidSystem(
+            f"{clash[0]}: continuous time only, but {key} makes the system discrete-time: {CONTINUOUS_ONLY[clash[0]]}"
+        )
     value, where = data[key], key
     if key == "sample":
         if not isinstance(value, dict):
@@ -207,17 +236,23 @@ def _time_domain(spec, data, inputs):
         if "dt" not in value:
             raise InvalidSystem('sample: missing "dt" (the sample time h > 0)')
         if value.get("method", "zoh") != "zoh":
-            raise InvalidSystem(f"sample.method: only \"zoh\" (zero-order hold) is supported, got "
-                                f"{inputs.show_key(value.get('method'), 30)}")
+            raise InvalidSystem(
+                f'sample.method: only "zoh" (zero-order hold) is supported, got '
+                f"{inputs.show_key(value.get('method'), 30)}"
+            )
         if spec.kind == "lipschitz":
-            raise InvalidSystem("sample: KIND lipschitz has no exact ZOH model (e^{Ah} x + int e^{A(h-s)} f(x(s)) ds is "
-                                "not a function of x[k]); give the discrete-time system with dt")
+            raise InvalidSystem(
+                "sample: KIND lipschitz has no exact ZOH model (e^{Ah} x + int e^{A(h-s)} f(x(s)) ds is "
+                "not a function of x[k]); give the discrete-time system with dt"
+            )
         value, where = value["dt"], "sample.dt"
     try:
-        h = check_dt(value if value is None or isinstance(value, (bool, str, list, dict)) else inputs.number(value, where))
+        h = check_dt(
+            value if value is None or isinstance(value, (bool, str, list, dict)) else inputs.number(value, where)
+        )
     except InvalidSystem as exc:
         msg = str(exc)
-        raise InvalidSystem(where + msg[msg.index(":"):] if msg.startswith("dt:") else msg) from None
+        raise InvalidSystem(where + msg[msg.index(":") :] if msg.startswith("dt:") else msg) from None
     return (h, None) if key == "dt" else (None, h)
 
 
@@ -234,8 +269,10 @@ def _in_time_domain(spec, prepared, dt, sample):
     user = prepared.user_system
     if user is not None:
         if spec.kind == "descriptor":  # sampling changes the coordinates of (6.1): the compression would not carry
-            raise InvalidSystem("sample: KIND descriptor with redundant outputs or unknown inputs cannot be sampled here; "
-                                "sample it yourself (replication.domain.sample_system) and give the result with dt")
+            raise InvalidSystem(
+                "sample: KIND descriptor with redundant outputs or unknown inputs cannot be sampled here; "
+                "sample it yourself (replication.domain.sample_system) and give the result with dt"
+            )
         same = {k: getattr(sampled, k) for k in ("A", "B", "D") if hasattr(sampled, k)}
         user = dataclasses.replace(user, **same, dt=sampled.dt)
     return dataclasses.replace(prepared, system=sampled, user_system=user), zs
@@ -329,23 +366,43 @@ def _condition_rows(conds) -> list:
 def _kind_fields(kind, spec, system=None, sampling=None) -> dict:
     dt = getattr(system, "dt", None)
     if dt is None:
-        return {"kind": kind, "title": spec.title, "error_definition": spec.error_definition,
-                "equations": spec.equations()}
+        return {
+            "kind": kind,
+            "title": spec.title,
+            "error_definition": spec.error_definition,
+            "equations": spec.equations(),
+        }
     eqs = spec.discrete_equations()
-    return {"kind": kind, "title": spec.title, "time_domain": _time_domain_fields(system, sampling),
-            "error_definition": eqs[len(spec.observer_equations)], "equations": eqs}
+    return {
+        "kind": kind,
+        "title": spec.title,
+        "time_domain": _time_domain_fields(system, sampling),
+        "error_definition": eqs[len(spec.observer_equations)],
+        "equations": eqs,
+    }
 
 
 def _time_domain_fields(system, sampling) -> dict:
     """What the output says about time: discrete, its dt, and the ZOH sampling when the tool sampled."""
-    out = {"discrete": True, "dt": system.dt, "description": system.domain.describe(),
-           "equations": "difference equations: v[k+1] is the next sample of v, every other signal is at step k"}
+    out = {
+        "discrete": True,
+        "dt": system.dt,
+        "description": system.domain.describe(),
+        "equations": "difference equations: v[k+1] is the next sample of v, every other signal is at step k",
+    }
     if sampling is not None:
-        out["sampling"] = {"method": sampling.method, "dt": sampling.dt, "report": sampling.report(),
-                           "continuous_eigenvalues": list(sampling.eigenvalues),
-                           "mapped_eigenvalues": list(sampling.mapped), "map_error": sampling.map_error,
-                           "pathological": [list(p) for p in sampling.aliased], "Ad": sampling.Ad, "Bd": sampling.Bd,
-                           "sampled_system": dict(system.floats)}
+        out["sampling"] = {
+            "method": sampling.method,
+            "dt": sampling.dt,
+            "report": sampling.report(),
+            "continuous_eigenvalues": list(sampling.eigenvalues),
+            "mapped_eigenvalues": list(sampling.mapped),
+            "map_error": sampling.map_error,
+            "pathological": [list(p) for p in sampling.aliased],
+            "Ad": sampling.Ad,
+            "Bd": sampling.Bd,
+            "sampled_system": dict(system.floats),
+        }
     return out
 
 
@@ -361,8 +418,7 @@ def _printed_forms(spec, system, exact, rtol):
     return [c for c in core.conditions(spec, system, exact=exact, rtol=rtol) if not c.decides]
 
 
-def design_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False,
-                   printed_forms: bool = False) -> Outcome:
+def design_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False, printed_forms: bool = False) -> Outcome:
     """Design the observer and build the answer (exit 0, 1, 4 or 5).
 
     Parameters
@@ -394,30 +450,71 @@ def design_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False,
         d = core.design(spec, system, exact=exact, **opts)
     except ObserverDoesNotExist as exc:
         conds = _deciding(spec, system, exact, rtol)
-        res = {**head, "exists": False, "certified": False, "message": _one_line(exc),
-               "failing_condition": exc.condition.label, "thesis_condition": spec.label(exc.condition.role),
-               "detail": exc.condition.detail, "conditions": _condition_rows(conds), "printed_forms": printed,
-               "observer": None, "residuals": None, "n22_eigenvalues": None, **notes}
+        res = {
+            **head,
+            "exists": False,
+            "certified": False,
+            "message": _one_line(exc),
+            "failing_condition": exc.condition.label,
+            "thesis_condition": spec.label(exc.condition.role),
+            "detail": exc.condition.detail,
+            "conditions": _condition_rows(conds),
+            "printed_forms": printed,
+            "observer": None,
+            "residuals": None,
+            "n22_eigenvalues": None,
+            **notes,
+        }
         return Outcome(1, res, f"observer does not exist: {_one_line(exc)}", "design", spec)
     except NotCertified as exc:
         conds = [c for c in _deciding(spec, system, exact, rtol) if c.role is not Role.LMI] + [exc.condition]
-        res = {**head, "exists": None, "certified": False, "message": _one_line(exc),
-               "failing_condition": exc.condition.label, "thesis_condition": spec.label(exc.condition.role),
-               "detail": exc.condition.detail, "conditions": _condition_rows(conds), "printed_forms": printed,
-               "observer": None, "residuals": None, "n22_eigenvalues": None, **notes}
+        res = {
+            **head,
+            "exists": None,
+            "certified": False,
+            "message": _one_line(exc),
+            "failing_condition": exc.condition.label,
+            "thesis_condition": spec.label(exc.condition.role),
+            "detail": exc.condition.detail,
+            "conditions": _condition_rows(conds),
+            "printed_forms": printed,
+            "observer": None,
+            "residuals": None,
+            "n22_eigenvalues": None,
+            **notes,
+        }
         return Outcome(5, res, _one_line(exc), "design", spec)
     except NumericallyUnreliable as exc:
-        res = {**head, "exists": None, "certified": None, "unreliable": True, "message": _one_line(exc),
-               "failing_condition": exc.condition.label if exc.condition else None,
-               "detail": exc.condition.detail if exc.condition else None, "checks": exc.checks,
-               "conditions": None, "printed_forms": printed, "observer": None, **notes}
+        res = {
+            **head,
+            "exists": None,
+            "certified": None,
+            "unreliable": True,
+            "message": _one_line(exc),
+            "failing_condition": exc.condition.label if exc.condition else None,
+            "detail": exc.condition.detail if exc.condition else None,
+            "checks": exc.checks,
+            "conditions": None,
+            "printed_forms": printed,
+            "observer": None,
+            **notes,
+        }
         return Outcome(4, res, f"numerically unreliable: {_one_line(exc)}", "design", spec)
     if prepared is not None and prepared.user_system is not None:
         try:  # the observer reads the user's y: verified again with the user's own C
             d = core.verify(prepared.design_back(d, kind))
         except NumericallyUnreliable as exc:
-            res = {**head, "exists": None, "certified": None, "unreliable": True, "message": _one_line(exc),
-                   "checks": exc.checks, "conditions": None, "printed_forms": printed, "observer": None}
+            res = {
+                **head,
+                "exists": None,
+                "certified": None,
+                "unreliable": True,
+                "message": _one_line(exc),
+                "checks": exc.checks,
+                "conditions": None,
+                "printed_forms": printed,
+                "observer": None,
+            }
             return Outcome(4, res, f"numerically unreliable: {_one_line(exc)}", "design", spec)
     reach = reaching.reaching_region(d, initial_error_bound=bound)
     if system.dt is not None:
@@ -428,10 +525,12 @@ def design_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False,
 
 
 #: the note of every discrete-time design (the switching term has no continuous reaching region there)
-DISCRETE_NOTE = ("discrete time: N22 is Schur and Theorem 1's equations hold with the shift for the derivative; the "
-                 "switching term Gamma sgn(e_y) sampled gives a quasi-sliding band, not a sliding surface, and the "
-                 "continuous reaching region is not reported (a discrete reaching law with its proved band: "
-                 "replication.simulate.discrete_sliding)")
+DISCRETE_NOTE = (
+    "discrete time: N22 is Schur and Theorem 1's equations hold with the shift for the derivative; the "
+    "switching term Gamma sgn(e_y) sampled gives a quasi-sliding band, not a sliding surface, and the "
+    "continuous reaching region is not reported (a discrete reaching law with its proved band: "
+    "replication.simulate.discrete_sliding)"
+)
 
 
 def _design_fields(d, spec, opts, reach) -> dict:
@@ -441,23 +540,37 @@ def _design_fields(d, spec, opts, reach) -> dict:
     obs = d.observer_matrices()
     p = d.matrices["N"].shape[0]
     placed = "poles" not in opts and st.method != "given Z2" and st.requested
-    message = ("an observer exists: designed and verified" if certified else
-               "an observer (5.2) was designed with the given Z2; the LMI of Condition C was not checked")
-    return {"exists": True, "certified": certified, "message": message,
-            "observer": obs, "legend": _legend(spec, obs, d.system),
-            "residuals": d.residuals(), "relative_residuals": d.relative_residuals(),
-            "r_tilde": d.r_tilde, "n22_size": p - d.r_tilde,
-            "n22_eigenvalues": [complex(z) for z in d.n22_eigenvalues],
-            "requested_poles": list(st.requested) if "poles" in opts else None,
-            "default_poles": list(st.requested) if placed else None,
-            "fixed_modes": list(st.fixed_modes),
-            "reaching": reach.as_dict() if reach is not None else None,
-            "warnings": list(reach.warnings) if reach is not None else [],
-            "notes": list(d.notes),
-            "stabilisation": {"method": st.method, "solver_status": st.solver_status, "margin": st.margin,
-                              "certificate": st.certificate},
-            "verification": _verification_fields(v),
-            "conditions": _condition_rows(conds)}
+    message = (
+        "an observer exists: designed and verified"
+        if certified
+        else "an observer (5.2) was designed with the given Z2; the LMI of Condition C was not checked"
+    )
+    return {
+        "exists": True,
+        "certified": certified,
+        "message": message,
+        "observer": obs,
+        "legend": _legend(spec, obs, d.system),
+        "residuals": d.residuals(),
+        "relative_residuals": d.relative_residuals(),
+        "r_tilde": d.r_tilde,
+        "n22_size": p - d.r_tilde,
+        "n22_eigenvalues": [complex(z) for z in d.n22_eigenvalues],
+        "requested_poles": list(st.requested) if "poles" in opts else None,
+        "default_poles": list(st.requested) if placed else None,
+        "fixed_modes": list(st.fixed_modes),
+        "reaching": reach.as_dict() if reach is not None else None,
+        "warnings": list(reach.warnings) if reach is not None else [],
+        "notes": list(d.notes),
+        "stabilisation": {
+            "method": st.method,
+            "solver_status": st.solver_status,
+            "margin": st.margin,
+            "certificate": st.certificate,
+        },
+        "verification": _verification_fields(v),
+        "conditions": _condition_rows(conds),
+    }
 
 
 def _legend(spec, obs, system) -> dict:
@@ -469,14 +582,23 @@ def _legend(spec, obs, system) -> dict:
 
 
 def _verification_fields(v) -> dict:
-    out = {"ok": v.ok, "residual_threshold": v.residual_threshold, "max_real_n22": v.max_real_n22,
-           "hurwitz_threshold": v.hurwitz_threshold, "pole_errors": list(v.pole_errors)}
+    out = {
+        "ok": v.ok,
+        "residual_threshold": v.residual_threshold,
+        "max_real_n22": v.max_real_n22,
+        "hurwitz_threshold": v.hurwitz_threshold,
+        "pole_errors": list(v.pole_errors),
+    }
     if v.schur is None:
         return out
     # discrete time: N22 Schur with margin replaces the Hurwitz check (max Re is shown, not checked)
     del out["hurwitz_threshold"]
-    return {**out, "schur": v.schur.stable, "spectral_radius_n22": 1.0 - v.schur.margin,
-            "schur_threshold": 1.0 - v.schur.threshold}
+    return {
+        **out,
+        "schur": v.schur.stable,
+        "spectral_radius_n22": 1.0 - v.schur.margin,
+        "schur_threshold": 1.0 - v.schur.threshold,
+    }
 
 
 def conditions_outcome(kind: str, spec, system, opts: dict, *, exact: bool = False) -> Outcome:
@@ -505,25 +627,44 @@ def conditions_outcome(kind: str, spec, system, opts: dict, *, exact: bool = Fal
     try:
         conds = core.conditions(spec, system, exact=exact, rtol=rtol)
     except NumericallyUnreliable as exc:
-        res = {**head, "observer_exists": None, "certified": None, "unreliable": True, "message": _one_line(exc),
-               "failing_condition": exc.condition.label if exc.condition else None, "checks": exc.checks,
-               "conditions": None, "printed_forms": None}
+        res = {
+            **head,
+            "observer_exists": None,
+            "certified": None,
+            "unreliable": True,
+            "message": _one_line(exc),
+            "failing_condition": exc.condition.label if exc.condition else None,
+            "checks": exc.checks,
+            "conditions": None,
+            "printed_forms": None,
+        }
         return Outcome(4, res, f"numerically unreliable: {_one_line(exc)}", "conditions", spec)
     deciding = [c for c in conds if c.decides]
     exists, certified = existence(deciding)
     part = partition_L(system.L, system.C, rtol, spec.sliding)
     k = system.L.shape[0] - part.r_tilde
-    message = {True: "an observer exists", False: "no observer exists",
-               None: "not certified (the LMI, sufficient only, fails)" if certified is False else
-               "undecided: a deciding condition is too close to call (try --exact)"}[exists]
-    res = {**head, "observer_exists": exists, "certified": certified,
-           "reliable": all(c.verdict is not None for c in deciding),
-           "all_hold": all(c.verdict is True for c in deciding), "message": message,
-           "r_tilde": part.r_tilde, "n22_size": k,
-           "poles_needed": f"{k} (the whole spectrum of N22, fixed modes included)" if k else "none (N22 is empty)",
-           "default_poles": DEFAULT_POLES_RULE if system.dt is None else DEFAULT_POLES_RULE_DISCRETE,
-           "conditions": _condition_rows(deciding), "printed_forms": _condition_rows([c for c in conds if not c.decides]),
-           "notes": list(opts["prepared"].notes) if opts.get("prepared") is not None else []}
+    message = {
+        True: "an observer exists",
+        False: "no observer exists",
+        None: "not certified (the LMI, sufficient only, fails)"
+        if certified is False
+        else "undecided: a deciding condition is too close to call (try --exact)",
+    }[exists]
+    res = {
+        **head,
+        "observer_exists": exists,
+        "certified": certified,
+        "reliable": all(c.verdict is not None for c in deciding),
+        "all_hold": all(c.verdict is True for c in deciding),
+        "message": message,
+        "r_tilde": part.r_tilde,
+        "n22_size": k,
+        "poles_needed": f"{k} (the whole spectrum of N22, fixed modes included)" if k else "none (N22 is empty)",
+        "default_poles": DEFAULT_POLES_RULE if system.dt is None else DEFAULT_POLES_RULE_DISCRETE,
+        "conditions": _condition_rows(deciding),
+        "printed_forms": _condition_rows([c for c in conds if not c.decides]),
+        "notes": list(opts["prepared"].notes) if opts.get("prepared") is not None else [],
+    }
     return Outcome(0, res, None, "conditions", spec)
 
 
@@ -666,8 +807,10 @@ def _text(out: Outcome) -> str:
         lines.append(f"Answer: {r['message']}.")
         if r.get("n22_size") is not None:
             k = r["n22_size"]
-            lines.append(f"r~ = {r['r_tilde']} sliding variable(s); N22 is {k}x{k}: give {k} pole{'s' if k != 1 else ''} "
-                         "(or none for the default).")
+            lines.append(
+                f"r~ = {r['r_tilde']} sliding variable(s); N22 is {k}x{k}: give {k} pole{'s' if k != 1 else ''} "
+                "(or none for the default)."
+            )
         rows = r.get("conditions") or []
         lines += ["Deciding conditions (all_hold: " + ("yes" if r.get("all_hold") else "no") + "):"]
         lines += [_cond_line(c) for c in rows]
@@ -691,8 +834,10 @@ def _text(out: Outcome) -> str:
         k = r["n22_size"]
         movable = "exp(-dt), exp(-2 dt), ..." if td else "-1, -2, ..."
         asked = "requested" if r["requested_poles"] is not None else f"default (fixed modes kept, movable at {movable})"
-        lines.append(f"N22 ({k}x{k}): eigenvalues {_modes(r['n22_eigenvalues'])}, {asked}; fixed modes "
-                     f"{_modes(r['fixed_modes'])}")
+        lines.append(
+            f"N22 ({k}x{k}): eigenvalues {_modes(r['n22_eigenvalues'])}, {asked}; fixed modes "
+            f"{_modes(r['fixed_modes'])}"
+        )
         reach = r.get("reaching")
         if reach:
             lines += [f"Reaching: {x}" for x in reach["summary"]]
@@ -701,8 +846,10 @@ def _text(out: Outcome) -> str:
         for n in r.get("notes") or []:
             lines.append(f"Note: {n}")
         worst = max(r["relative_residuals"].values(), default=0.0)
-        lines.append(f"Verified: Theorem 1 residuals <= {fmt_num(worst, 2)} relative (threshold "
-                     f"{fmt_num(r['verification']['residual_threshold'], 2)}).")
+        lines.append(
+            f"Verified: Theorem 1 residuals <= {fmt_num(worst, 2)} relative (threshold "
+            f"{fmt_num(r['verification']['residual_threshold'], 2)})."
+        )
     elif r.get("detail"):
         lines.append(f"Evidence: {r['detail']}")
     rows = r.get("conditions") or []
@@ -710,4 +857,3 @@ def _text(out: Outcome) -> str:
         lines.append("Deciding conditions:")
         lines += [_cond_line(c) for c in rows]
     return unicode_math("\n".join(lines)) + "\n"
-

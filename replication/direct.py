@@ -16,6 +16,7 @@ The solution set is an affine space; its N22 block (rows and columns r̃: of N) 
 family of attainable N22.  For p − r̃ = 1 the existence of a Hurwitz member is then
 decided directly (a scalar affine function is either constant or takes every value).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -25,8 +26,16 @@ import numpy as np
 from . import linalg
 from .tolerances import DIRECT_RTOL
 
-__all__ = ["DirectSolution", "solve_direct", "fixed_residual_certificate", "neutral_direct", "descriptor_direct",
-           "unknown_input_equations", "unknown_input_direct", "linear_direct"]
+__all__ = [
+    "DirectSolution",
+    "solve_direct",
+    "fixed_residual_certificate",
+    "neutral_direct",
+    "descriptor_direct",
+    "unknown_input_equations",
+    "unknown_input_direct",
+    "linear_direct",
+]
 
 
 @dataclass(frozen=True)
@@ -43,12 +52,12 @@ class DirectSolution:
     def member(self, theta) -> dict[str, np.ndarray]:
         """The solution particular + θ·null, split into the named unknowns."""
         v = self.particular + (np.asarray(theta) @ self.null if self.null.size else 0)
-        return {k: v[o:o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
+        return {k: v[o : o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
 
     def direction(self, i: int) -> dict[str, np.ndarray]:
         """The i-th homogeneous solution, split into the named unknowns."""
         v = self.null[i]
-        return {k: v[o:o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
+        return {k: v[o : o + sh[0] * sh[1]].reshape(sh, order="F") for k, (o, sh) in self.layout.items()}
 
     def generic_rank(self, name: str, seed: int = 0) -> int:
         """Rank of unknown ``name`` at a random member of the solution set (its generic rank)."""
@@ -110,11 +119,11 @@ def solve_direct(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], 
     solvable = bool(res <= DIRECT_RTOL * scale)
     d = linalg.rank_decision(Amat)
     _, _, Vt = np.linalg.svd(Amat)
-    null = Vt[d.rank:]
+    null = Vt[d.rank :]
     pN = unknown_shapes["N"]
 
     def N_of(v):
-        return v[offs["N"]:offs["N"] + pN[0] * pN[1]].reshape(pN, order="F")
+        return v[offs["N"] : offs["N"] + pN[0] * pN[1]].reshape(pN, order="F")
 
     dirs = [N_of(v)[r_tilde:, r_tilde:] for v in null]
     layout = {nm: (offs[nm], unknown_shapes[nm]) for nm in names}
@@ -133,14 +142,15 @@ def _assemble(p: int, equations, unknown_shapes):
         block = np.zeros((R.size, o))
         for nm, Y in terms:
             c = unknown_shapes[nm][1]
-            block[:, offs[nm]:offs[nm] + p * c] += np.kron(np.asarray(Y, dtype=float).T, np.eye(p))
+            block[:, offs[nm] : offs[nm] + p * c] += np.kron(np.asarray(Y, dtype=float).T, np.eye(p))
         rows.append(block)
         rhs.append(R.reshape(-1, order="F"))
     return np.vstack(rows), np.concatenate(rhs), offs
 
 
-def fixed_residual_certificate(p: int, equations, unknown_shapes: dict[str, tuple[int, int]], fixed: dict,
-                               halves: dict) -> tuple[float, float]:
+def fixed_residual_certificate(
+    p: int, equations, unknown_shapes: dict[str, tuple[int, int]], fixed: dict, halves: dict
+) -> tuple[float, float]:
     """Is there *no* solution of the equations whose ``fixed`` unknowns round to the given values?
 
     With the fixed unknowns at their printed values the other unknowns are solved by
@@ -179,8 +189,9 @@ def fixed_residual_certificate(p: int, equations, unknown_shapes: dict[str, tupl
     if rho == 0.0:
         return 0.0, 0.0
     w = r / rho
-    allowance = sum(float(np.abs(w @ M[:, cols[nm]]) @ np.asarray(halves[nm], dtype=float).reshape(-1, order="F"))
-                    for nm in fixed)
+    allowance = sum(
+        float(np.abs(w @ M[:, cols[nm]]) @ np.asarray(halves[nm], dtype=float).reshape(-1, order="F")) for nm in fixed
+    )
     return rho, allowance
 
 
@@ -194,9 +205,11 @@ def neutral_direct(sys, r_tilde: int) -> DirectSolution:
     C = np.hstack([sys.C, Z((r, n))])
     L = np.hstack([sys.L, Z((p, n))])
     shapes = {"N": (p, p), "T": (p, r), "M": (p, r), "P": (p, n), "Jd": (p, r)}
-    eqs = [([("N", L), ("T", C), ("P", -A)], Z((p, 2 * n))),
-           ([("Jd", C), ("P", -Ad)], Z((p, 2 * n))),
-           ([("P", E), ("M", C)], L)]
+    eqs = [
+        ([("N", L), ("T", C), ("P", -A)], Z((p, 2 * n))),
+        ([("Jd", C), ("P", -Ad)], Z((p, 2 * n))),
+        ([("P", E), ("M", C)], L),
+    ]
     return solve_direct(p, eqs, shapes, r_tilde)
 
 
@@ -204,8 +217,7 @@ def descriptor_direct(sys, r_tilde: int) -> DirectSolution:
     """Ch. 6: N L + T C − P A = 0, P E + M C − L = 0."""
     N_, r, p, n = sys.N, sys.r, sys.p, sys.n
     shapes = {"N": (p, p), "T": (p, r), "M": (p, r), "P": (p, n)}
-    eqs = [([("N", sys.L), ("T", sys.C), ("P", -sys.A)], np.zeros((p, N_))),
-           ([("P", sys.E), ("M", sys.C)], sys.L)]
+    eqs = [([("N", sys.L), ("T", sys.C), ("P", -sys.A)], np.zeros((p, N_))), ([("P", sys.E), ("M", sys.C)], sys.L)]
     return solve_direct(p, eqs, shapes, r_tilde)
 
 
@@ -214,8 +226,7 @@ def unknown_input_equations(sys):
     N L + E C A + K C = L A and E C D = L D.  Returns (equations, unknown shapes)."""
     p, r = sys.p, sys.r
     shapes = {"N": (p, p), "E": (p, r), "K": (p, r)}
-    eqs = [([("N", sys.L), ("E", sys.C @ sys.A), ("K", sys.C)], sys.L @ sys.A),
-           ([("E", sys.C @ sys.D)], sys.L @ sys.D)]
+    eqs = [([("N", sys.L), ("E", sys.C @ sys.A), ("K", sys.C)], sys.L @ sys.A), ([("E", sys.C @ sys.D)], sys.L @ sys.D)]
     return eqs, shapes
 
 

@@ -46,6 +46,7 @@ reports what it did: the sample time, the method, the eigenvalue map λ ↦ e^{�
 (checked against the computed eigenvalues of A_d) and any pathological pair of
 eigenvalues, where sampling alone can destroy observability.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -62,8 +63,17 @@ from .tolerances import EIG_RTOL, NEAR_AXIS_RTOL, NEAR_UNIT_CIRCLE_RTOL, SAMPLIN
 sp = lazy_import("sympy")
 _signal = lazy_import("scipy.signal")
 
-__all__ = ["Domain", "CONTINUOUS", "StabilityDecision", "schur_polynomial", "bilinear_image", "check_dt",
-           "ZOHSampling", "sample_zoh", "sample_system"]
+__all__ = [
+    "Domain",
+    "CONTINUOUS",
+    "StabilityDecision",
+    "schur_polynomial",
+    "bilinear_image",
+    "check_dt",
+    "ZOHSampling",
+    "sample_zoh",
+    "sample_system",
+]
 
 
 def check_dt(dt) -> float:
@@ -85,10 +95,14 @@ def check_dt(dt) -> float:
         is not finite and positive.
     """
     if isinstance(dt, (bool, np.bool_)) or not isinstance(dt, (int, float, np.integer, np.floating)):
-        raise InvalidSystem(f"dt: the sample time must be a positive finite number (python-control's dt > 0), got {dt!r}")
+        raise InvalidSystem(
+            f"dt: the sample time must be a positive finite number (python-control's dt > 0), got {dt!r}"
+        )
     h = float(dt)
     if not (np.isfinite(h) and h > 0):
-        raise InvalidSystem(f"dt: the sample time must be a positive finite number (python-control's dt > 0), got {dt!r}")
+        raise InvalidSystem(
+            f"dt: the sample time must be a positive finite number (python-control's dt > 0), got {dt!r}"
+        )
     return h
 
 
@@ -145,7 +159,7 @@ class Domain:
 
     @property
     def stable_name(self) -> str:
-        """"Hurwitz" or "Schur"."""
+        """ "Hurwitz" or "Schur"."""
         return "Schur" if self.is_discrete else "Hurwitz"
 
     @property
@@ -177,8 +191,9 @@ class Domain:
         if not self.is_discrete:
             return linalg.closed_rhp(points, scale)
         thr = 1.0 - EIG_RTOL * max(1.0, scale)
-        return sorted((complex(z) for z in points if abs(z) >= thr),
-                      key=lambda z: (round(z.real, 12), round(z.imag, 12)))
+        return sorted(
+            (complex(z) for z in points if abs(z) >= thr), key=lambda z: (round(z.real, 12), round(z.imag, 12))
+        )
 
     def near_boundary(self, points, scale: float = 1.0) -> list[complex]:
         """The points too close to the stability boundary for a floating-point decision.
@@ -347,8 +362,10 @@ class Domain:
         for z in requested:
             if self.unstable([z]) or self.near_boundary([z], scale):
                 where = "inside the unit disk" if self.is_discrete else "in the open left half-plane"
-                raise InvalidSystem(f"poles: requested pole {complex(z):.6g} is not strictly {where} (off the "
-                                    f"band of {self._band(scale):.2g} at the boundary); {what} must be {self.stable_name}")
+                raise InvalidSystem(
+                    f"poles: requested pole {complex(z):.6g} is not strictly {where} (off the "
+                    f"band of {self._band(scale):.2g} at the boundary); {what} must be {self.stable_name}"
+                )
         linalg.check_conjugate_pairs(requested)
 
     def _band(self, scale: float) -> float:
@@ -371,8 +388,9 @@ class Domain:
         linalg.Placement
             Whether F − Z G is stable is the caller's check (:meth:`stability`).
         """
-        return linalg.place_output_injection(F, G, poles, what, rtol, check_request=self.check_request,
-                                             defaults=self.default_poles)
+        return linalg.place_output_injection(
+            F, G, poles, what, rtol, check_request=self.check_request, defaults=self.default_poles
+        )
 
 
 #: the continuous-time domain (every thesis system)
@@ -473,14 +491,18 @@ class ZOHSampling:
         -------
         list of str
         """
-        lines = [f"sampled with a zero-order hold (scipy.signal.cont2discrete, method 'zoh'), dt = {fmt_num(self.dt)}",
-                 "Ad = expm(A dt), Bd = int_0^dt expm(A s) ds B",
-                 f"eigenvalues of A {fmt_modes(self.eigenvalues)} map to exp(lambda dt) = {fmt_modes(self.mapped)} "
-                 f"(eigenvalues of Ad agree to {self.map_error:.1e} relative)"]
+        lines = [
+            f"sampled with a zero-order hold (scipy.signal.cont2discrete, method 'zoh'), dt = {fmt_num(self.dt)}",
+            "Ad = expm(A dt), Bd = int_0^dt expm(A s) ds B",
+            f"eigenvalues of A {fmt_modes(self.eigenvalues)} map to exp(lambda dt) = {fmt_modes(self.mapped)} "
+            f"(eigenvalues of Ad agree to {self.map_error:.1e} relative)",
+        ]
         if self.aliased:
             pairs = "; ".join(f"{fmt_modes([a])} and {fmt_modes([b])}" for a, b in self.aliased)
-            lines.append(f"PATHOLOGICAL SAMPLING: distinct eigenvalues with the same image exp(lambda dt): {pairs} "
-                         "(they differ by a multiple of 2 pi i/dt); observability may be lost by sampling")
+            lines.append(
+                f"PATHOLOGICAL SAMPLING: distinct eigenvalues with the same image exp(lambda dt): {pairs} "
+                "(they differ by a multiple of 2 pi i/dt); observability may be lost by sampling"
+            )
         return lines
 
 
@@ -521,11 +543,16 @@ def sample_zoh(A, B, dt) -> ZOHSampling:
     mapped = np.exp(eig * h)
     eig_d = np.linalg.eigvals(Ad)
     err = max((float(np.min(np.abs(eig_d - w))) / max(1.0, abs(w)) for w in mapped), default=0.0)
-    aliased = tuple((complex(a), complex(b)) for i, (a, wa) in enumerate(zip(eig, mapped))
-                    for b, wb in zip(eig[i + 1:], mapped[i + 1:])
-                    if abs(a - b) > SAMPLING_ALIAS_RTOL * max(1.0, abs(a)) and abs(wa - wb) <= SAMPLING_ALIAS_RTOL * max(1.0, abs(wa)))
-    return ZOHSampling(h, "zoh", A, B, Ad, Bd, tuple(complex(z) for z in eig), tuple(complex(z) for z in mapped), err,
-                       aliased)
+    aliased = tuple(
+        (complex(a), complex(b))
+        for i, (a, wa) in enumerate(zip(eig, mapped))
+        for b, wb in zip(eig[i + 1 :], mapped[i + 1 :])
+        if abs(a - b) > SAMPLING_ALIAS_RTOL * max(1.0, abs(a))
+        and abs(wa - wb) <= SAMPLING_ALIAS_RTOL * max(1.0, abs(wa))
+    )
+    return ZOHSampling(
+        h, "zoh", A, B, Ad, Bd, tuple(complex(z) for z in eig), tuple(complex(z) for z in mapped), err, aliased
+    )
 
 
 def sample_system(system, dt):
@@ -560,8 +587,10 @@ def sample_system(system, dt):
     from .systems import DescriptorSystem, LinearSystem, UnknownInputSystem
 
     if getattr(system, "dt", None) is not None:
-        raise InvalidSystem(f"sample: the system is already discrete-time (dt = {fmt_num(system.dt)}); only a "
-                            "continuous system is sampled")
+        raise InvalidSystem(
+            f"sample: the system is already discrete-time (dt = {fmt_num(system.dt)}); only a "
+            "continuous system is sampled"
+        )
     if isinstance(system, LinearSystem):
         zs = sample_zoh(system.A, system.B, dt)
         return LinearSystem.from_matrices(zs.Ad, zs.Bd, system.C, system.L).in_discrete_time(zs.dt), zs
@@ -573,8 +602,10 @@ def sample_system(system, dt):
     if isinstance(system, DescriptorSystem):
         sampled, zs = _sample_descriptor(system, dt)
         return sampled.in_discrete_time(zs.dt), zs
-    raise InvalidSystem(f"sample: a {type(system).__name__} has no ZOH model (a delay must be an integer number of "
-                        "samples and a nonlinearity has no exact sampled form); give the discrete-time system instead")
+    raise InvalidSystem(
+        f"sample: a {type(system).__name__} has no ZOH model (a delay must be an integer number of "
+        "samples and a nonlinearity has no exact sampled form); give the discrete-time system instead"
+    )
 
 
 def _sample_descriptor(system, dt):

@@ -14,6 +14,7 @@ into its own exit status with a one-line message; no traceback reaches a user:
   sufficient — the Lyapunov LMI of Chapter 5 — fails: no certified observer, and no proof
   that none exists).
 """
+
 from __future__ import annotations
 
 __all__ = ["ReplicationError", "InvalidSystem", "ObserverDoesNotExist", "NumericallyUnreliable", "NotCertified"]

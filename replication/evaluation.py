@@ -37,6 +37,7 @@ full-order one by the method of steps.  Noise is a sum of sinusoids with seeded 
 frequencies in [0, band] and phases (smooth, so the integrators keep their order), scaled
 to the requested standard deviation.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
@@ -51,8 +52,20 @@ from .simulate.nonlinear_sliding import simulate_nonlinear_sliding
 from .simulate.sliding import simulate_sliding
 from .tolerances import ODE_ATOL, ODE_RTOL, PERF_DIVERGED, SETTLING_FRACTION
 
-__all__ = ["Scenario", "SCENARIOS", "Setup", "Candidate", "Metrics", "Comparison", "compare", "without_sliding",
-           "baseline_poles", "band_limited_noise", "metrics", "kind_of"]
+__all__ = [
+    "Scenario",
+    "SCENARIOS",
+    "Setup",
+    "Candidate",
+    "Metrics",
+    "Comparison",
+    "compare",
+    "without_sliding",
+    "baseline_poles",
+    "band_limited_noise",
+    "metrics",
+    "kind_of",
+]
 
 #: sinusoids in the band-limited noise (enough for a Gaussian-looking amplitude distribution)
 NOISE_TERMS = 64
@@ -88,8 +101,13 @@ class Scenario:
 
 
 #: the scenarios of §7.2's evaluation, in table order
-SCENARIOS = (Scenario("initial error"), Scenario("unknown input", disturbance=True), Scenario("noise", noise=True),
-             Scenario("parameters +10%", parameter=0.10), Scenario("parameters -10%", parameter=-0.10))
+SCENARIOS = (
+    Scenario("initial error"),
+    Scenario("unknown input", disturbance=True),
+    Scenario("noise", noise=True),
+    Scenario("parameters +10%", parameter=0.10),
+    Scenario("parameters -10%", parameter=-0.10),
+)
 
 
 @dataclass(frozen=True)
@@ -224,7 +242,9 @@ class Comparison:
 
     def best(self, scenario: str, key: str = "rms") -> str | None:
         """The observer with the smallest ``key`` in ``scenario`` (None if every run diverged)."""
-        vals = {o: getattr(m, key) for (o, s), m in self.table.items() if s == scenario and np.isfinite(getattr(m, key))}
+        vals = {
+            o: getattr(m, key) for (o, s), m in self.table.items() if s == scenario and np.isfinite(getattr(m, key))
+        }
         return min(vals, key=vals.get) if vals else None
 
 
@@ -241,8 +261,11 @@ def without_sliding(spec):
     Spec
         An instance of a subclass with ``sliding = False``.
     """
-    cls = type(f"{type(spec).__name__}WithoutSliding", (type(spec),), {"sliding": False,
-                                                                    "title": f"{spec.title} without sliding part"})
+    cls = type(
+        f"{type(spec).__name__}WithoutSliding",
+        (type(spec),),
+        {"sliding": False, "title": f"{spec.title} without sliding part"},
+    )
     return cls()
 
 
@@ -306,17 +329,43 @@ def _from_design(d, name: str) -> Candidate:
     Jd = m.get("Jd", np.zeros((p, 0)))
     lip = spec.kind == "lipschitz"
     r = d.system.C.shape[0]
-    return Candidate(name, p, m["N"], m["J"], m["H"], Jd, m["Gamma"], sign * Ks, sign * (Ks @ Fy - d.G), np.eye(p), Fy,
-                     Pf=m["P"] if lip else None, Sx=np.vstack([np.zeros((r, p)), np.eye(p)]) if lip else None,
-                     Sy=np.vstack([np.eye(r), Fy]) if lip else None)
+    return Candidate(
+        name,
+        p,
+        m["N"],
+        m["J"],
+        m["H"],
+        Jd,
+        m["Gamma"],
+        sign * Ks,
+        sign * (Ks @ Fy - d.G),
+        np.eye(p),
+        Fy,
+        Pf=m["P"] if lip else None,
+        Sx=np.vstack([np.zeros((r, p)), np.eye(p)]) if lip else None,
+        Sy=np.vstack([np.eye(r), Fy]) if lip else None,
+    )
 
 
 def _from_uio(o, L, lip: bool, name: str) -> Candidate:
     n, r = o.F.shape[0], o.C.shape[0]
     CL = np.vstack([o.C, L])
-    return Candidate(name, n, o.F, o.K, o.T @ o.B, np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((0, n)),
-                     np.zeros((0, r)), L, L @ o.H, Pf=o.T if lip else None, Sx=CL if lip else None,
-                     Sy=CL @ o.H if lip else None)
+    return Candidate(
+        name,
+        n,
+        o.F,
+        o.K,
+        o.T @ o.B,
+        np.zeros((n, 0)),
+        np.zeros((n, 0)),
+        np.zeros((0, n)),
+        np.zeros((0, r)),
+        L,
+        L @ o.H,
+        Pf=o.T if lip else None,
+        Sx=CL if lip else None,
+        Sy=CL @ o.H if lip else None,
+    )
 
 
 def candidates(system, setup: Setup) -> tuple[list, dict]:
@@ -334,8 +383,7 @@ def candidates(system, setup: Setup) -> tuple[list, dict]:
     kind = kind_of(system)
     spec = SPECS[kind]
     lip = kind == "lipschitz"
-    smfo = core.design(spec, system, sliding_gain=setup.sliding_gain,
-                       **({} if lip else {"poles": setup.poles}))
+    smfo = core.design(spec, system, sliding_gain=setup.sliding_gain, **({} if lip else {"poles": setup.poles}))
     n22 = smfo.n22_eigenvalues
     out, missing = [_from_design(smfo, "SMFO")], {}
     try:
@@ -352,9 +400,13 @@ def candidates(system, setup: Setup) -> tuple[list, dict]:
 
 
 #: what the full-order baseline is, per KIND (named when it does not exist)
-_FULL_ORDER = {"neutral": "Luenberger's observer of the delayed plant", "unknown-input": "the full-order UIO",
-               "darouach": "Luenberger's observer", "lipschitz": "Luenberger's observer with the copy of f",
-               "descriptor": "the chapter's algebra with L = I (a full-order descriptor observer)"}
+_FULL_ORDER = {
+    "neutral": "Luenberger's observer of the delayed plant",
+    "unknown-input": "the full-order UIO",
+    "darouach": "Luenberger's observer",
+    "lipschitz": "Luenberger's observer with the copy of f",
+    "descriptor": "the chapter's algebra with L = I (a full-order descriptor observer)",
+}
 
 
 def _placed(spec, system, n22):
@@ -381,14 +433,26 @@ def _full_order(system, kind: str, n22) -> Candidate:
             raise ObserverDoesNotExist(
                 f"no stable full-order observer without output derivatives: its error obeys a neutral "
                 f"equation with the plant's difference operator e(t) - E^-1 F e(t - tau), of spectral radius "
-                f"{rho:.4g} >= 1, which output injection of y cannot change (its roots approach Re s = ln({rho:.4g})/tau)")
+                f"{rho:.4g} >= 1, which output injection of y cannot change (its roots approach Re s = ln({rho:.4g})/tau)"
+            )
         EiA, EiC = np.linalg.solve(s.E, s.A), s.C
         pl = place_output_injection(EiA, EiC, baseline_poles(n22, s.n, ()), "E^-1 A - K C")
         K = s.E @ pl.Z
         n, r = s.n, s.r
-        return Candidate("full order", n, np.zeros((n, n)), np.zeros((n, r)), np.zeros((n, s.B.shape[1])),
-                         np.zeros((n, 0)), np.zeros((n, 0)), np.zeros((0, n)), np.zeros((0, r)), s.L, np.zeros((s.p, r)),
-                         delayed=dict(E=s.E, A=s.A - K @ s.C, Ad=s.Ad, F=s.F, B=np.hstack([s.B, K])))
+        return Candidate(
+            "full order",
+            n,
+            np.zeros((n, n)),
+            np.zeros((n, r)),
+            np.zeros((n, s.B.shape[1])),
+            np.zeros((n, 0)),
+            np.zeros((n, 0)),
+            np.zeros((0, n)),
+            np.zeros((0, r)),
+            s.L,
+            np.zeros((s.p, r)),
+            delayed=dict(E=s.E, A=s.A - K @ s.C, Ad=s.Ad, F=s.F, B=np.hstack([s.B, K])),
+        )
     D = system.D if kind == "unknown-input" else np.zeros((system.n, 0))
     probe = uio_mod.design(system.A, system.B, system.C, D)
     o = uio_mod.design(system.A, system.B, system.C, D, poles=baseline_poles(n22, system.n, probe.fixed_modes))
@@ -418,6 +482,7 @@ def band_limited_noise(std: float, channels: int, band: float, seed: int):
     def n(ts):
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         return amp * np.cos(ts[:, None, None] * w[None] + ph[None]).sum(axis=2)
+
     return n
 
 
@@ -477,6 +542,7 @@ def _ode(rhs, x0, t_end, breaks, h):
             if sel.any():
                 out[sel] = f(np.clip(ts[sel], a, b)).T
         return out
+
     return x_many
 
 
@@ -487,8 +553,19 @@ def _simulate_plant(kind: str, plant: dict, setup: Setup, d) -> _PlantRun:
 
         phi = np.asarray(setup.x0, dtype=float)
         uu = lambda t: np.asarray(u(np.array([t]))[0]) + np.asarray(d(np.array([t]))[0])  # noqa: E731
-        sol = simulate_neutral(plant["E"], plant["A"], plant["Ad"], plant["F"], plant["B"], uu, lambda t: phi,
-                               lambda t: np.zeros_like(phi), setup.tau, setup.t_end, **DDE_PIECES)
+        sol = simulate_neutral(
+            plant["E"],
+            plant["A"],
+            plant["Ad"],
+            plant["F"],
+            plant["B"],
+            uu,
+            lambda t: phi,
+            lambda t: np.zeros_like(phi),
+            setup.tau,
+            setup.t_end,
+            **DDE_PIECES,
+        )
         return _PlantRun(lambda ts: sol.x_many(ts) @ plant["C"].T, lambda ts: sol.x_many(ts) @ plant["L"].T)
     if kind == "descriptor":
         return _descriptor_plant(plant, setup, d)
@@ -498,7 +575,7 @@ def _simulate_plant(kind: str, plant: dict, setup: Setup, d) -> _PlantRun:
         rhs = lambda t, x: A @ x + B @ u(np.array([t]))[0] + Dm @ d(np.array([t]))[0]  # noqa: E731
     elif kind == "lipschitz":
         CL, f, g = np.vstack([plant["C"], plant["L"]]), plant["f"], plant["f_gain"]
-        rhs = lambda t, x: (A @ x + g * f(CL @ x) + B @ (u(np.array([t]))[0] + d(np.array([t]))[0]))  # noqa: E731
+        rhs = lambda t, x: A @ x + g * f(CL @ x) + B @ (u(np.array([t]))[0] + d(np.array([t]))[0])  # noqa: E731
     else:
         rhs = lambda t, x: A @ x + B @ (u(np.array([t]))[0] + d(np.array([t]))[0])  # noqa: E731
     xm = _ode(rhs, setup.x0, setup.t_end, setup.breaks, setup.h)
@@ -535,8 +612,19 @@ def _run_candidate(c: Candidate, plant: _PlantRun, setup: Setup, noise, f=None):
         ts = np.asarray(ts, dtype=float)
         w = ym(ts) @ c.Jy.T + setup.u(ts) @ c.Ju.T
         return w + (ym(ts - setup.tau) @ c.Jyd.T if c.Jyd.shape[1] else 0.0)
-    obs = simulate_sliding(c.F, c.Gamma, c.Ks, xi0, setup.t_end, setup.h, w=lambda t: w_many([t])[0],
-                           c=lambda t: c.Ds @ ym(np.array([t]))[0], w_many=w_many, c_many=lambda ts: ym(ts) @ c.Ds.T)
+
+    obs = simulate_sliding(
+        c.F,
+        c.Gamma,
+        c.Ks,
+        xi0,
+        setup.t_end,
+        setup.h,
+        w=lambda t: w_many([t])[0],
+        c=lambda t: c.Ds @ ym(np.array([t]))[0],
+        w_many=w_many,
+        c_many=lambda ts: ym(ts) @ c.Ds.T,
+    )
     return obs.t, obs.x @ c.Cz.T + ym(obs.t) @ c.Dz.T
 
 
@@ -554,8 +642,17 @@ def _run_nonlinear(c: Candidate, ym, xi0, setup: Setup, f, f_jac=None):
     def jac(t, x):
         return c.F + c.Pf @ f_jac(c.Sx @ x + c.Sy @ ym(np.array([t]))[0]) @ c.Sx
 
-    r = simulate_nonlinear_sliding(rhs, c.Gamma, c.Ks, xi0, setup.t_end, c=lambda t: c.Ds @ ym(np.array([t]))[0],
-                                   jac=None if f_jac is None else jac, time_dependent=True, h=setup.h)
+    r = simulate_nonlinear_sliding(
+        rhs,
+        c.Gamma,
+        c.Ks,
+        xi0,
+        setup.t_end,
+        c=lambda t: c.Ds @ ym(np.array([t]))[0],
+        jac=None if f_jac is None else jac,
+        time_dependent=True,
+        h=setup.h,
+    )
     return r.t, r.x @ c.Cz.T + ym(r.t) @ c.Dz.T
 
 
@@ -563,11 +660,24 @@ def _run_delayed(c: Candidate, ym, z0, setup: Setup):
     from .simulate.neutral_dde import simulate_neutral
 
     dl = c.delayed
-    phi_hat = np.asarray(setup.x0, dtype=float) + np.linalg.lstsq(c.Cz, z0 - c.Cz @ np.asarray(setup.x0, dtype=float),
-                                                                   rcond=None)[0]
+    phi_hat = (
+        np.asarray(setup.x0, dtype=float)
+        + np.linalg.lstsq(c.Cz, z0 - c.Cz @ np.asarray(setup.x0, dtype=float), rcond=None)[0]
+    )
     uu = lambda t: np.concatenate([setup.u(np.array([t]))[0], ym(np.array([t]))[0]])  # noqa: E731
-    sol = simulate_neutral(dl["E"], dl["A"], dl["Ad"], dl["F"], dl["B"], uu, lambda t: phi_hat,
-                           lambda t: np.zeros_like(phi_hat), setup.tau, setup.t_end, **DDE_PIECES)
+    sol = simulate_neutral(
+        dl["E"],
+        dl["A"],
+        dl["Ad"],
+        dl["F"],
+        dl["B"],
+        uu,
+        lambda t: phi_hat,
+        lambda t: np.zeros_like(phi_hat),
+        setup.tau,
+        setup.t_end,
+        **DDE_PIECES,
+    )
     t = np.linspace(0.0, setup.t_end, int(round(setup.t_end / setup.h)) + 1)
     return t, sol.x_many(t) @ c.Cz.T
 
@@ -595,7 +705,7 @@ def metrics(t, err, e0_norm: float, window: float) -> Metrics:
         return Metrics(float("inf"), float("inf"), float("inf"), float("inf"), True)
     w = t >= window
     tw, ew = t[w], err[w]
-    rms = float(np.sqrt(np.trapezoid(ew ** 2, tw) / (tw[-1] - tw[0]))) if tw.size > 1 else float(ew[-1])
+    rms = float(np.sqrt(np.trapezoid(ew**2, tw) / (tw[-1] - tw[0]))) if tw.size > 1 else float(ew[-1])
     above = np.flatnonzero(err > SETTLING_FRACTION * e0_norm)
     settle = 0.0 if above.size == 0 else (float(t[above[-1] + 1]) if above[-1] + 1 < t.size else float("inf"))
     return Metrics(rms, float(np.max(ew)), settle, float(np.max(err) / e0_norm) if e0_norm > 0 else float("inf"))
@@ -626,8 +736,10 @@ def compare(system, setup: Setup, *, scenarios=SCENARIOS) -> Comparison:
         The SMFO itself does not exist (the baselines may be missing: see ``missing``).
     """
     if getattr(system, "dt", None) is not None:
-        raise InvalidSystem("compare: the evaluation simulates continuous time; give the continuous system (a "
-                            "discrete design of its ZOH model is compared in replication.simulate.sampled_data)")
+        raise InvalidSystem(
+            "compare: the evaluation simulates continuous time; give the continuous system (a "
+            "discrete design of its ZOH model is compared in replication.simulate.sampled_data)"
+        )
     kind = kind_of(system)
     if kind == "lipschitz" and system.f is None:
         raise InvalidSystem("compare: a LipschitzSystem needs its nonlinearity f to be simulated")

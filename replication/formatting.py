@@ -10,6 +10,7 @@ Two audiences, two functions:
   nested lists of numbers, complex numbers are ``[re, im]`` pairs, and a non-finite float
   (an unbounded margin) becomes ``null``, because JSON has no infinity.
 """
+
 from __future__ import annotations
 
 import math
@@ -19,7 +20,7 @@ from fractions import Fraction
 import numpy as np
 
 from .lazy import is_sympy_matrix
-from .tolerances import DISPLAY_ZERO, DISPLAY_REAL
+from .tolerances import DISPLAY_REAL, DISPLAY_ZERO
 
 __all__ = ["fmt_num", "fmt_complex", "fmt_matrix", "fmt_value", "fmt_modes", "fmt_exact", "to_json", "unicode_math"]
 
@@ -195,12 +196,33 @@ def _json_exact(v):
 
 
 #: ASCII spellings used in notes and logs → the Unicode the thesis uses (word-bounded)
-_UNICODE = [(r"\bSigma\+", "Σ⁺"), (r"\bSigma\b", "Σ"), (r"\bPsi(?=\d|\b)", "Ψ"), (r"\bGamma(?=\d|\b)", "Γ"),
-            (r"\bLambda\b", "Λ"), (r"\bPhi(?=\d|\b)", "Φ"), (r"\bOmega\+", "Ω⁺"), (r"\bOmega\b", "Ω"),
-            (r"\beta\b", "η"), (r"\bgamma\b", "γ"), (r"\bbeta(?=\d|\b)", "β"), (r"\bepsilon\b", "ε"),
-            (r"\br~", "r̃"), (r"\bp~", "p̃"), (r"\bz\^", "ẑ"), (r"\bzhat\b", "ẑ"), (r"\bxhat\b", "x̂"),
-            (r"\bL\+", "L⁺"), (r"\bE\+", "E⁺"), (r"(?<=[\w\]\)])\^T\b", "ᵀ"), (r"<=>", "⇔"), (r">=", "≥"), (r"<=", "≤"),
-            (r"!=", "≠"), (r"(?<=\s)->(?=\s)", "→")]
+_UNICODE = [
+    (r"\bSigma\+", "Σ⁺"),
+    (r"\bSigma\b", "Σ"),
+    (r"\bPsi(?=\d|\b)", "Ψ"),
+    (r"\bGamma(?=\d|\b)", "Γ"),
+    (r"\bLambda\b", "Λ"),
+    (r"\bPhi(?=\d|\b)", "Φ"),
+    (r"\bOmega\+", "Ω⁺"),
+    (r"\bOmega\b", "Ω"),
+    (r"\beta\b", "η"),
+    (r"\bgamma\b", "γ"),
+    (r"\bbeta(?=\d|\b)", "β"),
+    (r"\bepsilon\b", "ε"),
+    (r"\br~", "r̃"),
+    (r"\bp~", "p̃"),
+    (r"\bz\^", "ẑ"),
+    (r"\bzhat\b", "ẑ"),
+    (r"\bxhat\b", "x̂"),
+    (r"\bL\+", "L⁺"),
+    (r"\bE\+", "E⁺"),
+    (r"(?<=[\w\]\)])\^T\b", "ᵀ"),
+    (r"<=>", "⇔"),
+    (r">=", "≥"),
+    (r"<=", "≤"),
+    (r"!=", "≠"),
+    (r"(?<=\s)->(?=\s)", "→"),
+]
 
 
 def unicode_math(text: str) -> str:

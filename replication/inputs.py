@@ -13,6 +13,7 @@ line naming the key and the problem (the CLI exits 2 with it).  In particular:
   user wrote, not for its binary rounding.  Reading exactly costs a ``Fraction`` per number
   (seconds for 10⁵ numbers), so it is done only when asked.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -149,16 +150,21 @@ def read_json_object(path, *, exact: bool = False) -> dict:
             number = (lambda t: track(_Number(t)), lambda t: track(_parse_int(t)))
         else:  # the fast path: the decoder's own float(); a literal beyond double range (inf) is named later
             number = (float, double)
-        obj = json.loads(text, object_pairs_hook=_no_duplicates, parse_float=number[0], parse_int=number[1],
-                         parse_constant=lambda t: track(_reject_constant(t)))
+        obj = json.loads(
+            text,
+            object_pairs_hook=_no_duplicates,
+            parse_float=number[0],
+            parse_int=number[1],
+            parse_constant=lambda t: track(_reject_constant(t)),
+        )
     except json.JSONDecodeError as exc:
         raise InvalidSystem(f"{name}: not valid JSON ({exc.msg} at line {exc.lineno}, column {exc.colno})") from None
     except RecursionError:
         raise InvalidSystem(f"{name}: JSON nested too deeply") from None
     if not isinstance(obj, dict):
         kind = "a number" if _is_number(obj) else type(obj).__name__
-        raise InvalidSystem(f"{name}: expected a JSON object {{\"A\": [[...]], ...}}, got {kind}")
-    for k, v in (obj.items() if bad else ()):  # a literal that is no number is reported first, under its key
+        raise InvalidSystem(f'{name}: expected a JSON object {{"A": [[...]], ...}}, got {kind}')
+    for k, v in obj.items() if bad else ():  # a literal that is no number is reported first, under its key
         first = _first_bad_literal(v)
         if first is not None:
             raise InvalidSystem(f"{show_key(k)}: {first.error}")
@@ -196,8 +202,9 @@ def _read_bytes(path, name: str) -> bytes:
     except PermissionError:
         raise InvalidSystem(f"{name}: permission denied") from None
     except (OSError, ValueError) as exc:
-        raise InvalidSystem(f"{name}: cannot be read ({type(exc).__name__}: {getattr(exc, 'strerror', None) or exc})"
-                            .replace("\n", " ")) from None
+        raise InvalidSystem(
+            f"{name}: cannot be read ({type(exc).__name__}: {getattr(exc, 'strerror', None) or exc})".replace("\n", " ")
+        ) from None
 
 
 def _is_number(v) -> bool:
@@ -322,7 +329,9 @@ def number_list(value, key: str):
         elif isinstance(v, list) and len(v) == 2 and all(_is_number(x) for x in v):
             out.append([in_range(v[0], k), in_range(v[1], k)])
         else:
-            raise InvalidSystem(f"{k}: entry {show_key(_describe(v))} is neither a number nor an [re, im] pair of numbers")
+            raise InvalidSystem(
+                f"{k}: entry {show_key(_describe(v))} is neither a number nor an [re, im] pair of numbers"
+            )
     return out
 
 
@@ -357,8 +366,10 @@ def in_range(v, key: str) -> float:
     lo, hi = DATA_RANGE
     x = abs(value)
     if x != 0 and not lo <= x <= hi:
-        raise InvalidSystem(f"{key}: entry {show_key(_text(v))} is outside the range {lo:g} ≤ |x| ≤ {hi:g}, where "
-                            "double products and rank decisions are meaningful (rescale the system)")
+        raise InvalidSystem(
+            f"{key}: entry {show_key(_text(v))} is outside the range {lo:g} ≤ |x| ≤ {hi:g}, where "
+            "double products and rank decisions are meaningful (rescale the system)"
+        )
     return value
 
 

@@ -14,6 +14,7 @@ a missing install is reported as an ``ImportError`` that names the extra.  Only
 continuous-time systems are accepted, because every observer of the thesis is
 continuous-time ((2.1), (2.8)).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,11 +22,20 @@ import numpy as np
 from . import linalg
 from .errors import InvalidSystem
 
-__all__ = ["require_control", "state_space_matrices", "to_statespace", "observer_statespace", "observer_nlsys",
-           "from_statespace", "signal_names"]
+__all__ = [
+    "require_control",
+    "state_space_matrices",
+    "to_statespace",
+    "observer_statespace",
+    "observer_nlsys",
+    "from_statespace",
+    "signal_names",
+]
 
-_MISSING = ("python-control is not installed; it is an optional dependency of this package. Install the "
-            "'control' extra (pip install 'replication[control]') or the package itself (pip install control).")
+_MISSING = (
+    "python-control is not installed; it is an optional dependency of this package. Install the "
+    "'control' extra (pip install 'replication[control]') or the package itself (pip install control)."
+)
 
 
 def require_control():
@@ -75,8 +85,10 @@ def state_space_matrices(sys, *, discrete: bool = False) -> tuple[np.ndarray, np
     if not isinstance(sys, control.StateSpace):
         raise TypeError(f"state_space_matrices: expected a control.StateSpace, got {type(sys).__name__}")
     if not discrete and control.isdtime(sys, strict=True):
-        raise InvalidSystem(f"state_space_matrices: the thesis' observers are continuous-time ((2.1)); "
-                            f"this system has sampling time dt = {sys.dt}")
+        raise InvalidSystem(
+            f"state_space_matrices: the thesis' observers are continuous-time ((2.1)); "
+            f"this system has sampling time dt = {sys.dt}"
+        )
     n, m, p = sys.nstates, sys.ninputs, sys.noutputs
     out = []
     for name, M, shape in (("A", sys.A, (n, n)), ("B", sys.B, (n, m)), ("C", sys.C, (p, n)), ("D", sys.D, (p, m))):
@@ -113,8 +125,10 @@ def sample_time(sys) -> float | None:
     try:
         return check_dt(dt)
     except InvalidSystem:
-        raise InvalidSystem(f"from_statespace: the system's sample time dt = {dt!r} is not a positive finite number "
-                            "(python-control's dt=True, 'unspecified', gives no h): build it with dt = h") from None
+        raise InvalidSystem(
+            f"from_statespace: the system's sample time dt = {dt!r} is not a positive finite number "
+            "(python-control's dt=True, 'unspecified', gives no h): build it with dt = h"
+        ) from None
 
 
 def to_statespace(A, B, C, D=None, **kwargs):
@@ -203,8 +217,17 @@ def observer_statespace(d, name: str = "observer"):
     widths = [M.shape[1] for _, M in _channels(d)]
     inputs = [x for c, w in zip(chans, widths) for x in signal_names(c, w)]
     p = A.shape[0]
-    return to_statespace(A, B, C, D, inputs=inputs, outputs=signal_names("zhat", p), states=signal_names("xi", p),
-                         name=name, dt=getattr(d.system, "dt", None))
+    return to_statespace(
+        A,
+        B,
+        C,
+        D,
+        inputs=inputs,
+        outputs=signal_names("zhat", p),
+        states=signal_names("xi", p),
+        name=name,
+        dt=getattr(d.system, "dt", None),
+    )
 
 
 def observer_nlsys(d, name: str = "observer"):
@@ -235,8 +258,10 @@ def observer_nlsys(d, name: str = "observer"):
     control = require_control()
     chans = dict(_channels(d))
     if "y_delayed" in chans:
-        raise InvalidSystem("observer_nlsys: the neutral observer reads y(t - tau); python-control systems have no "
-                            "delay (use observer_statespace and feed y(t - tau) yourself)")
+        raise InvalidSystem(
+            "observer_nlsys: the neutral observer reads y(t - tau); python-control systems have no "
+            "delay (use observer_statespace and feed y(t - tau) yourself)"
+        )
     f = getattr(d.system, "f", None) if "f" in chans else None
     if "f" in chans and f is None:
         raise InvalidSystem("observer_nlsys: the Lipschitz observer evaluates P f([y; z^], u): give the system an f")
@@ -250,7 +275,7 @@ def observer_nlsys(d, name: str = "observer"):
         return xi + F @ y
 
     def update(t, xi, v, params):
-        y, u = v[:r], v[r:r + m]
+        y, u = v[:r], v[r : r + m]
         dx = N @ xi + J @ y + H @ u
         if Gam.size:
             dx = dx + Gam @ np.sign(d.sliding_variable(zhat(xi, y), y))
@@ -262,9 +287,15 @@ def observer_nlsys(d, name: str = "observer"):
         return zhat(xi, v[:r])
 
     dt = getattr(d.system, "dt", None)  # discrete time: update() is then xi[k+1], the observer's difference equation
-    return control.nlsys(update, output, inputs=signal_names("y", r) + signal_names("u", m),
-                         outputs=signal_names("zhat", p), states=signal_names("xi", p), name=name,
-                         **({} if dt is None else {"dt": dt}))
+    return control.nlsys(
+        update,
+        output,
+        inputs=signal_names("y", r) + signal_names("u", m),
+        outputs=signal_names("zhat", p),
+        states=signal_names("xi", p),
+        name=name,
+        **({} if dt is None else {"dt": dt}),
+    )
 
 
 def _plant_matrices(sys):
@@ -278,8 +309,9 @@ def _plant_matrices(sys):
         dt = sample_time(sys)
         mats = [linalg.as_float_matrix(np.atleast_2d(getattr(sys, k)), k) for k in ("A", "B", "C", "D")]
         return (*mats, [f"u[{i}]" for i in range(mats[1].shape[1])], dt)
-    raise TypeError(f"from_statespace: expected a control.StateSpace or a scipy.signal state-space system, got "
-                    f"{type(sys).__name__}")
+    raise TypeError(
+        f"from_statespace: expected a control.StateSpace or a scipy.signal state-space system, got {type(sys).__name__}"
+    )
 
 
 def from_statespace(sys, L, kind: str, *, unknown_inputs=(), gamma=None):
@@ -338,13 +370,17 @@ def _system_of_kind(A, B, C, D, names, L, kind, unknown_inputs, gamma):
     known = [i for i in range(B.shape[1]) if i not in v]
     Bu, Bv, Du, Dv = B[:, known], B[:, v], D[:, known], D[:, v]
     if np.any(Du != 0):
-        raise InvalidSystem("from_statespace: the thesis' observers read y = C x: a known input that feeds through "
-                            "(D u) must be subtracted from y first")
+        raise InvalidSystem(
+            "from_statespace: the thesis' observers read y = C x: a known input that feeds through "
+            "(D u) must be subtracted from y first"
+        )
     if kind == "descriptor":
         return systems.DescriptorSystem.from_unknown_input(A, Bu, Bv, C, Dv, L)
     if np.any(Dv != 0):
-        raise InvalidSystem(f"from_statespace: KIND {kind} reads y = C x; an unknown input that feeds through is "
-                            "handled by KIND descriptor (the form (6.1))")
+        raise InvalidSystem(
+            f"from_statespace: KIND {kind} reads y = C x; an unknown input that feeds through is "
+            "handled by KIND descriptor (the form (6.1))"
+        )
     if kind == "unknown-input":
         return systems.UnknownInputSystem.from_matrices(A, Bu, C, Bv, L)
     if v:
@@ -355,5 +391,7 @@ def _system_of_kind(A, B, C, D, names, L, kind, unknown_inputs, gamma):
         if gamma is None:
             raise InvalidSystem("from_statespace: KIND lipschitz needs gamma, the Lipschitz constant of (5.19)")
         return systems.LipschitzSystem.from_matrices(A, Bu, C, L, gamma)
-    raise InvalidSystem(f"from_statespace: KIND {kind!r} cannot be built from a state-space system (neutral has "
-                        "delays); use darouach, unknown-input, lipschitz or descriptor")
+    raise InvalidSystem(
+        f"from_statespace: KIND {kind!r} cannot be built from a state-space system (neutral has "
+        "delays); use darouach, unknown-input, lipschitz or descriptor"
+    )

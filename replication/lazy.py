@@ -17,6 +17,7 @@ its spec as the import system does, and its ``__init__`` runs, in the same modul
 first time the package is used for anything but its submodules.  The function objects are those of a plain
 ``import scipy.signal`` (``scipy.signal.place_poles is scipy.signal._ltisys.place_poles``).
 """
+
 from __future__ import annotations
 
 import importlib

@@ -21,6 +21,7 @@ Conventions (used by every chapter):
 * **Pencil rank-drop points** are decided at a finite set of points that provably
   contains all of them (see :func:`pencil_rank_drop_candidates`), never on a grid.
 """
+
 from __future__ import annotations
 
 import warnings
@@ -32,21 +33,62 @@ import numpy as np
 from .errors import InvalidSystem, NumericallyUnreliable
 from .formatting import fmt_modes
 from .lazy import is_sympy_matrix, lazy_import
-from .tolerances import (CONJ_RTOL, EIG_RTOL, EPS, FIXED_MODE_RTOL, NEAR_AXIS_RTOL, PENCIL_RTOL, POLE_RTOL,
-                         PINV_CUTOFF_FACTOR, PLACE_POLES_LARGE_MAXITER, PLACE_POLES_SMALL, RANK_RTOL,
-                         RELIABLE_MARGIN, TINY)
+from .tolerances import (
+    CONJ_RTOL,
+    EIG_RTOL,
+    EPS,
+    FIXED_MODE_RTOL,
+    NEAR_AXIS_RTOL,
+    PENCIL_RTOL,
+    PINV_CUTOFF_FACTOR,
+    PLACE_POLES_LARGE_MAXITER,
+    PLACE_POLES_SMALL,
+    POLE_RTOL,
+    RANK_RTOL,
+    RELIABLE_MARGIN,
+    TINY,
+)
 
 sp = lazy_import("sympy")
 _scipy_linalg = lazy_import("scipy.linalg")  # pencil eigenvalues only
 _scipy_signal = lazy_import("scipy.signal", via="_ltisys")  # place_poles only (without scipy.signal's __init__)
 
-__all__ = ["RankDecision", "SVDFactor", "spectrum_errors", "rank_decision", "svd_factor", "exact_matrix", "exact_rank", "pinv",
-           "as_float_matrix", "GeneralSolution", "general_solution", "closed_rhp", "near_axis",
-           "DetectabilityDecision", "detectability", "observability_split", "PencilDecision", "crhp_pencil_rank",
-           "pencil_normal_rank", "pencil_rank_drop_candidates", "exact_pencil_rank_drops", "exact_detectability",
-           "hurwitz_polynomial", "region_detectability", "region_pencil_rank", "unobservable_polynomial",
-           "exact_rank_drop_polynomial", "check_pole_count", "check_conjugate_pairs",
-           "Placement", "parse_poles", "default_poles", "place_output_injection", "sorted_spectrum"]
+__all__ = [
+    "RankDecision",
+    "SVDFactor",
+    "spectrum_errors",
+    "rank_decision",
+    "svd_factor",
+    "exact_matrix",
+    "exact_rank",
+    "pinv",
+    "as_float_matrix",
+    "GeneralSolution",
+    "general_solution",
+    "closed_rhp",
+    "near_axis",
+    "DetectabilityDecision",
+    "detectability",
+    "observability_split",
+    "PencilDecision",
+    "crhp_pencil_rank",
+    "pencil_normal_rank",
+    "pencil_rank_drop_candidates",
+    "exact_pencil_rank_drops",
+    "exact_detectability",
+    "hurwitz_polynomial",
+    "region_detectability",
+    "region_pencil_rank",
+    "unobservable_polynomial",
+    "exact_rank_drop_polynomial",
+    "check_pole_count",
+    "check_conjugate_pairs",
+    "Placement",
+    "parse_poles",
+    "default_poles",
+    "place_output_injection",
+    "sorted_spectrum",
+]
 #: fixed seed of the random projections used for pencils (results do not depend on it
 #: except through rounding; the seed only makes the output byte-reproducible)
 _PROJECTION_SEED = 20081101
@@ -161,7 +203,14 @@ def exact_matrix(M) -> sp.Matrix:
     if is_sympy_matrix(M):
         return sp.Matrix(M)
     a = np.atleast_2d(np.asarray(M, dtype=object))
-    return sp.Matrix(a.shape[0], a.shape[1], [sp.Rational(Fraction(repr(float(x)))) if isinstance(x, (float, np.floating)) else sp.Rational(x) for x in a.flat])
+    return sp.Matrix(
+        a.shape[0],
+        a.shape[1],
+        [
+            sp.Rational(Fraction(repr(float(x)))) if isinstance(x, (float, np.floating)) else sp.Rational(x)
+            for x in a.flat
+        ],
+    )
 
 
 def exact_rank(M) -> int:
@@ -415,8 +464,9 @@ def detectability(F, G, rtol: float | None = None) -> DetectabilityDecision:
     return region_detectability(F, G, rtol)
 
 
-def region_detectability(F, G, rtol: float | None = None, *, unstable=closed_rhp,
-                         near=near_axis) -> DetectabilityDecision:
+def region_detectability(
+    F, G, rtol: float | None = None, *, unstable=closed_rhp, near=near_axis
+) -> DetectabilityDecision:
     """PBH test of (F, G) at the eigenvalues of F in a closed instability region.
 
     :func:`detectability` is the continuous-time case (the closed right half-plane);
@@ -507,7 +557,7 @@ def observability_split(F, G, rtol: float | None = None):
         return np.zeros((k, 0)), np.eye(k), RankDecision(0, (G.shape[0], k), 0.0, float("nan"), float("nan"))
     d0 = rank_decision(G, rtol)
     _, s0, Vt0 = np.linalg.svd(G, full_matrices=False)
-    W = Vt0[:d0.rank]
+    W = Vt0[: d0.rank]
     kept = [float(s0[d0.rank - 1])] if d0.rank else []
     dropped = [float(s0[d0.rank])] if d0.rank < len(s0) else []
     tols = [d0.tol]
@@ -530,8 +580,13 @@ def observability_split(F, G, rtol: float | None = None):
     else:
         _, _, Vt = np.linalg.svd(W, full_matrices=True)  # W has orthonormal rows: complete them
         Vo, Vu = W.T, Vt[ko:].T
-    dec = RankDecision(ko, (G.shape[0] * k, k), float(max(tols)), min(kept) if kept else float("nan"),
-                       max(dropped) if dropped else float("nan"))
+    dec = RankDecision(
+        ko,
+        (G.shape[0] * k, k),
+        float(max(tols)),
+        min(kept) if kept else float("nan"),
+        max(dropped) if dropped else float("nan"),
+    )
     return Vo, Vu, dec
 
 
@@ -616,8 +671,10 @@ def pencil_rank_drop_candidates(X, Y, rho: int) -> np.ndarray:
             scale = _pencil_scale(X, Y)
             finite = np.abs(alpha) < np.abs(beta) * scale / np.sqrt(EPS)
             return np.sort_complex(alpha[finite] / beta[finite])
-    raise NumericallyUnreliable("no regular projection of the pencil sX - Y was found: its normal rank "
-                                f"({rho}) is not decided reliably in floating point (the data may be badly scaled)")
+    raise NumericallyUnreliable(
+        "no regular projection of the pencil sX - Y was found: its normal rank "
+        f"({rho}) is not decided reliably in floating point (the data may be badly scaled)"
+    )
 
 
 @dataclass(frozen=True)
@@ -702,8 +759,9 @@ def region_pencil_rank(X, Y, target: int, *, unstable=closed_rhp, near=near_axis
         else:
             margins.append(ratio / PENCIL_RTOL)
     holds = rho == target and not drops
-    return PencilDecision(holds, rho, target, tuple(rhp), tuple(drops), min(margins, default=float("inf")),
-                          tuple(fragile))
+    return PencilDecision(
+        holds, rho, target, tuple(rhp), tuple(drops), min(margins, default=float("inf")), tuple(fragile)
+    )
 
 
 def _pencil_ratio(s, rho: int, terms: float) -> float:
@@ -1006,7 +1064,7 @@ def spectrum_errors(reference, achieved, rtol: float, scale: float = 1.0) -> lis
         vals = [rest[i] for i in near]
         rest = [z for i, z in enumerate(rest) if i not in near]
         spread = max(abs(v - r) for v in vals)
-        out += [float(max(abs(np.mean(vals) - r), spread ** m / rho ** (m - 1)) / rho)] * m
+        out += [float(max(abs(np.mean(vals) - r), spread**m / rho ** (m - 1)) / rho)] * m
     return out
 
 
@@ -1041,7 +1099,8 @@ def _match_fixed(requested: list[complex], fixed: list[complex], scale: float, w
         if not errs or not max(errs) <= FIXED_MODE_RTOL:
             raise InvalidSystem(
                 f"poles: the requested spectrum of {what} must contain its fixed modes {fmt_modes(fixed)} "
-                "(eigenvalues that no output injection can move)")
+                "(eigenvalues that no output injection can move)"
+            )
         rest = [z for i, z in enumerate(rest) if i not in set(near)]
     return rest
 
@@ -1078,10 +1137,14 @@ def _check_request(requested: list[complex], k: int, what: str, scale: float) ->
     check_pole_count(requested, k, what)
     for z in requested:
         if not z.real < 0:
-            raise InvalidSystem(f"poles: requested pole {z:.6g} is not in the open left half-plane; {what} must be Hurwitz")
+            raise InvalidSystem(
+                f"poles: requested pole {z:.6g} is not in the open left half-plane; {what} must be Hurwitz"
+            )
         if near_axis([z], scale):
-            raise InvalidSystem(f"poles: requested pole {z:.6g} is within {NEAR_AXIS_RTOL:g}·max(1, |F|) of the imaginary "
-                                f"axis; {what} could not be certified Hurwitz in floating point")
+            raise InvalidSystem(
+                f"poles: requested pole {z:.6g} is within {NEAR_AXIS_RTOL:g}·max(1, |F|) of the imaginary "
+                f"axis; {what} could not be certified Hurwitz in floating point"
+            )
     check_conjugate_pairs(requested)
 
 
@@ -1121,8 +1184,9 @@ def check_conjugate_pairs(requested) -> None:
         raise InvalidSystem("poles: complex poles must come in conjugate pairs")
 
 
-def place_output_injection(F, G, poles=None, what: str = "F - Z G", rtol: float | None = None, *,
-                           check_request=None, defaults=None) -> Placement:
+def place_output_injection(
+    F, G, poles=None, what: str = "F - Z G", rtol: float | None = None, *, check_request=None, defaults=None
+) -> Placement:
     """Z with eig(F − Z G) at the requested poles, via ``scipy.signal.place_poles`` on the
     dual pair (Fᵀ, Gᵀ) restricted to the observable part of (F, G).
 
@@ -1165,7 +1229,9 @@ def place_output_injection(F, G, poles=None, what: str = "F - Z G", rtol: float 
     k = F.shape[0]
     if k == 0:
         if poles:
-            raise InvalidSystem(f"poles: {what} is empty (nothing to place), so no poles can be requested, got {len(poles)}")
+            raise InvalidSystem(
+                f"poles: {what} is empty (nothing to place), so no poles can be requested, got {len(poles)}"
+            )
         m = np.asarray(G).shape[0] if np.asarray(G).ndim == 2 else 0
         return Placement(np.zeros((0, m)), (), (), (), rank_decision(np.zeros((m, 0))), "none (empty)")
     G = np.asarray(G, dtype=float).reshape(-1, k)

@@ -5,6 +5,7 @@ temporary file in the same directory and then renamed into place with ``os.repla
 which is atomic on POSIX file systems: a reader (or the next run) sees either the
 previous file or the new one, whole.
 """
+
 from __future__ import annotations
 
 import contextlib

@@ -6,6 +6,7 @@ its own files), so the results — and REPORT.md and the figures made from them 
 on the number of workers or on the order in which tasks finish; only the order of the progress
 lines on stderr does.  Results come back in task order.
 """
+
 from __future__ import annotations
 
 import time
@@ -210,6 +211,10 @@ def executor(jobs: int = 1, scheduler: str | None = None, local_cluster: int | N
         with Client(scheduler) as client:
             yield client.get_executor()
         return
-    with LocalCluster(n_workers=local_cluster, threads_per_worker=1, processes=True, dashboard_address=None,
-                      env=dict(WORKER_ENV)) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=local_cluster, threads_per_worker=1, processes=True, dashboard_address=None, env=dict(WORKER_ENV)
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         yield client.get_executor()

@@ -7,6 +7,7 @@ Each stage returns a dataclass: :class:`ChapterRun` (one chapter's result and ve
 :class:`Run` (every chapter run, the symbolic steps, the figures drawn), :class:`Replicated`
 (what ``replicate`` wrote).
 """
+
 from __future__ import annotations
 
 import importlib
@@ -18,14 +19,42 @@ from pathlib import Path
 from .errors import InvalidSystem
 from .formatting import to_json
 
-__all__ = ["ChapterRun", "Run", "Replicated", "LONGEST_FIRST", "chapters_to_run", "run_chapters", "replicate",
-           "write_review", "claims", "claims_rows", "claims_rows_by_chapter", "claims_cache_key", "cached_rows",
-           "store_claims", "progress_line"]
+__all__ = [
+    "ChapterRun",
+    "Run",
+    "Replicated",
+    "LONGEST_FIRST",
+    "chapters_to_run",
+    "run_chapters",
+    "replicate",
+    "write_review",
+    "claims",
+    "claims_rows",
+    "claims_rows_by_chapter",
+    "claims_cache_key",
+    "cached_rows",
+    "store_claims",
+    "progress_line",
+]
 
 #: submitted first, longest first (CPU seconds of a task with its figures, measured one by one): the short
 #: tasks left at the end (the other symbolic modules, the schematics) fill in, so that the workers finish together
-LONGEST_FIRST = ("ch4", "ch5", "beyond", "ch2", "ch6", "appc", "ch2_comparison", "ch3", "ch1", "appb", "ch3_theorem2",
-                 "ch6_theorem2", "ch6_corollaries", "ch4_theorems")
+LONGEST_FIRST = (
+    "ch4",
+    "ch5",
+    "beyond",
+    "ch2",
+    "ch6",
+    "appc",
+    "ch2_comparison",
+    "ch3",
+    "ch1",
+    "appb",
+    "ch3_theorem2",
+    "ch6_theorem2",
+    "ch6_corollaries",
+    "ch4_theorems",
+)
 
 
 @dataclass(frozen=True)
@@ -161,8 +190,10 @@ def _tasks(direct, modules, draw) -> list:
     from .parallel import draw_schematic, run_example, run_symbolic
 
     tasks = [(cid, (_chapter_label(cid, draw), run_example, (modname, draw))) for cid, modname in direct]
-    tasks += [(m, (lambda steps, m=m: f"symbolic {m}: {len(steps)} derivation steps", run_symbolic, ((m,),)))
-              for m in modules or ()]
+    tasks += [
+        (m, (lambda steps, m=m: f"symbolic {m}: {len(steps)} derivation steps", run_symbolic, ((m,),)))
+        for m in modules or ()
+    ]
     tasks.sort(key=lambda t: LONGEST_FIRST.index(t[0]) if t[0] in LONGEST_FIRST else len(LONGEST_FIRST))
     return tasks + [(name, (None, draw_schematic, (name, *draw))) for name in _schematics(draw)]
 
@@ -209,8 +240,9 @@ def _symbolic_modules(symbolic):
 
 
 # ----------------------------------------------------------------- replicate
-def replicate(only=None, stage: str = "all", out_root: Path | None = None, jobs: int | None = None,
-              progress=progress_line) -> Replicated:
+def replicate(
+    only=None, stage: str = "all", out_root: Path | None = None, jobs: int | None = None, progress=progress_line
+) -> Replicated:
     """``python -m replication replicate``: the chapters, their figures, the review PDF, REPORT.md and
     report/*.md, and the claims cache.
 
@@ -243,8 +275,11 @@ def replicate(only=None, stage: str = "all", out_root: Path | None = None, jobs:
         t0 = time.perf_counter()
         if review:
             write_review([ch.result for ch in run.chapters], run.drawn, out_root)
-        progress(f"figures: {len(run.drawn)} figures in figures/pdf/ and figures/svg/"
-                 + (" and the review figures/pdf/review.pdf" if review else ""), time.perf_counter() - t0)
+        progress(
+            f"figures: {len(run.drawn)} figures in figures/pdf/ and figures/svg/"
+            + (" and the review figures/pdf/review.pdf" if review else ""),
+            time.perf_counter() - t0,
+        )
     pages = _write_report(run, out_root, progress, whole_run=only is None) if want_steps else {}
     progress(f"replicate: done ({jobs} worker process{'es' if jobs > 1 else ''})", time.perf_counter() - t_all)
     return Replicated(run, pages, jobs)
@@ -285,8 +320,14 @@ def write_review(results, drawn, out_root) -> None:
     for name, blob in drawn:
         style.add_collected(name, pickle.loads(blob))
     rows = index.entries(results) + index.extra_figures(results)
-    pages = [(e.name, (f"Figure {e.number}. Thesis: {e.thesis_caption}. " if e.number else "Beyond the thesis. ")
-              + f"Here ({e.status}): {e.note}") for e in rows]
+    pages = [
+        (
+            e.name,
+            (f"Figure {e.number}. Thesis: {e.thesis_caption}. " if e.number else "Beyond the thesis. ")
+            + f"Here ({e.status}): {e.note}",
+        )
+        for e in rows
+    ]
     style.write_review(out_root / "figures" / "pdf" / "review.pdf", pages)
 
 
@@ -369,8 +410,11 @@ def claims_rows_by_chapter(chapters, steps, wanted=None) -> dict[str, list[dict]
 
     if wanted:  # the chapters a derived one needs were run, but only those asked for are listed
         chapters = [ch for ch in chapters if ch.result.chapter in wanted]
-    return {cid: to_json([v.as_dict() for v in ver]) for cid, ver in all_verdicts(chapters, steps).items()
-            if not wanted or cid in wanted}
+    return {
+        cid: to_json([v.as_dict() for v in ver])
+        for cid, ver in all_verdicts(chapters, steps).items()
+        if not wanted or cid in wanted
+    }
 
 
 def _complete_rows(run: Run) -> dict[str, list[dict]]:
@@ -380,8 +424,11 @@ def _complete_rows(run: Run) -> dict[str, list[dict]]:
     from .examples import CHAPTERS
 
     ran = {ch.result.chapter for ch in run.chapters}
-    return {cid: rows for cid, rows in claims_rows_by_chapter(run.chapters, run.steps).items()
-            if cid in ran or cid not in CHAPTERS}
+    return {
+        cid: rows
+        for cid, rows in claims_rows_by_chapter(run.chapters, run.steps).items()
+        if cid in ran or cid not in CHAPTERS
+    }
 
 
 # -------------------------------------------------------------- claims cache
@@ -433,8 +480,11 @@ def cached_rows(key, order, progress=progress_line):
     if rows is None:
         progress(f"claims cache: miss for {what} (key {_shown(key)}): computing", time.perf_counter() - t0)
     else:
-        progress(f"claims cache: {len(rows)} rows of {what} read from {cache_dir()} (key {_shown(key)}; "
-                 "--no-cache recomputes)", time.perf_counter() - t0)
+        progress(
+            f"claims cache: {len(rows)} rows of {what} read from {cache_dir()} (key {_shown(key)}; "
+            "--no-cache recomputes)",
+            time.perf_counter() - t0,
+        )
     return rows
 
 

@@ -13,6 +13,7 @@ constructions, :func:`check_partition`, :func:`normal_blocks`), and what applies
 KIND: :func:`with_hidden_input` and :func:`with_hidden_mode` make one existence condition
 fail by construction, and :func:`transformed` changes bases (the conditions are invariant).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -21,8 +22,21 @@ import numpy as np
 
 from .systems import DescriptorSystem, NeutralSystem
 
-__all__ = ["Planted", "hurwitz_block", "free_rows", "implicit_observer_blocks", "as_matrix", "check_partition", "observer_rows", "normal_blocks",
-           "augmented", "with_hidden_input", "with_hidden_mode", "shear_product", "transformed"]
+__all__ = [
+    "Planted",
+    "hurwitz_block",
+    "free_rows",
+    "implicit_observer_blocks",
+    "as_matrix",
+    "check_partition",
+    "observer_rows",
+    "normal_blocks",
+    "augmented",
+    "with_hidden_input",
+    "with_hidden_mode",
+    "shear_product",
+    "transformed",
+]
 
 
 @dataclass(frozen=True)
@@ -120,6 +134,7 @@ def implicit_observer_blocks(rng: np.random.Generator, E: np.ndarray, r: int, p:
 # G2 ≠ 0 and N22 modes that Z2 can move.  Without it the modes are usually all fixed.
 # ------------------------------------------------------------------------------------------
 
+
 def as_matrix(M, rows=None, cols=None) -> np.ndarray:
     """M as a 2-D float array; an empty block given flat is reshaped to rows × cols.
 
@@ -206,6 +221,7 @@ def observer_rows(C, Eg, N22, J2, A_rest, redundant):
 # Blocks of the benchmark's sized systems (standard normal, from a numpy Generator)
 # ------------------------------------------------------------------------------------------
 
+
 def normal_blocks(rng, n: int, r: int, p: int, r_tilde: int) -> dict:
     """Standard normal blocks C, Eg, N22 (Hurwitz), J2, A_rest, B of an ODE construction of size n.
 
@@ -226,14 +242,20 @@ def normal_blocks(rng, n: int, r: int, p: int, r_tilde: int) -> dict:
     k = p - r_tilde
     if not (1 <= k < n and r_tilde <= r <= n):
         raise ValueError("planted: need 1 <= p - r~ < n and r~ <= r <= n")
-    return dict(C=rng.standard_normal((r, n)), Eg=rng.standard_normal((p, r)), N22=hurwitz_block(rng, k),
-                J2=rng.standard_normal((k, r)), A_rest=rng.standard_normal((n - k, n)) / np.sqrt(n),
-                B=rng.standard_normal((n, 1)))
+    return dict(
+        C=rng.standard_normal((r, n)),
+        Eg=rng.standard_normal((p, r)),
+        N22=hurwitz_block(rng, k),
+        J2=rng.standard_normal((k, r)),
+        A_rest=rng.standard_normal((n - k, n)) / np.sqrt(n),
+        B=rng.standard_normal((n, 1)),
+    )
 
 
 # ------------------------------------------------------------------------------------------
 # Systems violating exactly one condition, and changes of basis
 # ------------------------------------------------------------------------------------------
+
 
 def augmented(system, A_ext, L_ext):
     """The system with extra states x_e, x_e' = A_ext x_e, decoupled from the rest, unmeasured,

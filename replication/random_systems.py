@@ -5,6 +5,7 @@ of ``tests/strategies.py`` (which draw the seed and the sizes).  Entries are sma
 integers, so every system is also exact rational data; zero entries are frequent so that
 conditions fail often enough to exercise both sides of every "iff".
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -48,7 +49,9 @@ def functional(rng, C: np.ndarray, p: int, r_tilde: int, N: int, tries: int = 50
     return None
 
 
-def neutral(rng: np.random.Generator, n: int, r: int, p: int, r_tilde: int, singular_E: bool = False) -> NeutralSystem | None:
+def neutral(
+    rng: np.random.Generator, n: int, r: int, p: int, r_tilde: int, singular_E: bool = False
+) -> NeutralSystem | None:
     """A random neutral system (3.1) with L in the form (3.9); None if the sizes are infeasible."""
     if not (1 <= r <= n and 1 <= p and 0 <= r_tilde <= min(r, p) and r + p - r_tilde <= n):
         return None

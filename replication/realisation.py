@@ -9,6 +9,7 @@ block-diagonal form, the minimal order (Ho-Kalman Hankel rank; SISO degree) and 
 realisation; and in floats the controllability Gramian, steering and state reconstruction of
 Definitions B 2.1-2.3.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -22,14 +23,40 @@ from sympy.polys.matrices import DomainMatrix
 from . import linalg
 from .tolerances import ODE_ATOL, ODE_RTOL
 
-__all__ = ["QQ", "Realisation", "qq", "zz", "exact_rank", "krylov", "obsv", "markov", "same_tf", "tf_matches", "transform",
-           "complement", "submatrix", "dual", "ctrb_form", "obsv_form", "leading", "ctrb_pivot_T", "obsv_pivot_T",
-           "obsv_pivot_P", "block_diagonal_T", "block_diagonal_pair", "hankel_rank", "siso_degree",
-           "minimal_realisation", "gramian", "steer_miss", "reconstruction_error"]
+__all__ = [
+    "QQ",
+    "Realisation",
+    "qq",
+    "zz",
+    "exact_rank",
+    "krylov",
+    "obsv",
+    "markov",
+    "same_tf",
+    "tf_matches",
+    "transform",
+    "complement",
+    "submatrix",
+    "dual",
+    "ctrb_form",
+    "obsv_form",
+    "leading",
+    "ctrb_pivot_T",
+    "obsv_pivot_T",
+    "obsv_pivot_P",
+    "block_diagonal_T",
+    "block_diagonal_pair",
+    "hankel_rank",
+    "siso_degree",
+    "minimal_realisation",
+    "gramian",
+    "steer_miss",
+    "reconstruction_error",
+]
 
 QQ, ZZ = sp.QQ, sp.ZZ
 #: integers below this magnitude are exact in int64 (linalg.exact_rank's integer fast path)
-_INT64_SAFE = 2 ** 62
+_INT64_SAFE = 2**62
 
 
 class Realisation(NamedTuple):
@@ -309,8 +336,10 @@ def ctrb_form(R: Realisation, r: int) -> bool:
     bool
     """
     n = R.A.shape[0]
-    return submatrix(R.A, range(r, n), range(r)).is_zero_matrix and \
-        submatrix(R.B, range(r, n), range(R.B.shape[1])).is_zero_matrix
+    return (
+        submatrix(R.A, range(r, n), range(r)).is_zero_matrix
+        and submatrix(R.B, range(r, n), range(R.B.shape[1])).is_zero_matrix
+    )
 
 
 def obsv_form(R: Realisation, r: int, zero_blocks=("upper right",)) -> bool:
@@ -349,8 +378,11 @@ def leading(R: Realisation, r: int) -> Realisation:
     -------
     Realisation
     """
-    return Realisation(submatrix(R.A, range(r), range(r)), submatrix(R.B, range(r), range(R.B.shape[1])),
-                       submatrix(R.C, range(R.C.shape[0]), range(r)))
+    return Realisation(
+        submatrix(R.A, range(r), range(r)),
+        submatrix(R.B, range(r), range(R.B.shape[1])),
+        submatrix(R.C, range(R.C.shape[0]), range(r)),
+    )
 
 
 def block_diagonal_T(R: Realisation) -> DomainMatrix | None:
@@ -398,7 +430,9 @@ def block_diagonal_pair(R: Realisation):
         return None
     x, params = M.gauss_jordan_solve(rhs)
     X = x.subs({t: 0 for t in params}).reshape(r, n - r).T
-    E = lambda Y: qq(sp.Matrix.vstack(sp.Matrix.hstack(sp.eye(r), sp.zeros(r, n - r)), sp.Matrix.hstack(Y, sp.eye(n - r))))
+    E = lambda Y: qq(
+        sp.Matrix.vstack(sp.Matrix.hstack(sp.eye(r), sp.zeros(r, n - r)), sp.Matrix.hstack(Y, sp.eye(n - r)))
+    )
     return To * E(X), E(-X) * P.convert_to(QQ)
 
 
@@ -418,7 +452,7 @@ def hankel_rank(R: Realisation, ref=None) -> int:
     """
     n = R.A.shape[0]
     M = markov(R, 2 * n - 1) if ref is None else ref
-    rows = [M[i].hstack(*M[i + 1:i + n]) for i in range(n)]
+    rows = [M[i].hstack(*M[i + 1 : i + n]) for i in range(n)]
     return exact_rank(rows[0].vstack(*rows[1:]))
 
 
@@ -518,8 +552,15 @@ def reconstruction_error(A: np.ndarray, C: np.ndarray, x0, t1: float) -> float:
     """
     n = A.shape[0]
     times = np.linspace(0.0, t1, 2 * n)
-    sol = solve_ivp(lambda t, x: A @ x, (0.0, t1), np.asarray(x0, float), method="DOP853", t_eval=times,
-                    rtol=ODE_RTOL, atol=ODE_ATOL)
+    sol = solve_ivp(
+        lambda t, x: A @ x,
+        (0.0, t1),
+        np.asarray(x0, float),
+        method="DOP853",
+        t_eval=times,
+        rtol=ODE_RTOL,
+        atol=ODE_ATOL,
+    )
     y = (C @ sol.y).T.ravel()
     Phi = np.vstack([C @ scipy.linalg.expm(A * t) for t in times])
     return float(np.linalg.norm(np.linalg.lstsq(Phi, y, rcond=None)[0] - x0) / np.linalg.norm(x0))

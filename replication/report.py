@@ -17,6 +17,7 @@ are written page-independently and resolved per page (:mod:`replication.report_l
 The pages hold no timings, dates, host names or absolute paths, so two runs in the pinned
 environment give byte-identical files.  Timings live in BENCH.md.
 """
+
 from __future__ import annotations
 
 import platform
@@ -25,16 +26,26 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
+from .campaign_report import campaign_section
 from .claims import DIFFERS, DIFFERS_KINDS, ERRATUM, ERRATUM_KINDS, NOT_CHECKABLE, REPRODUCED, Verdict
 from .claims import load as load_claims
 from .claims.derivations import derivation_verdicts
-from .campaign_report import campaign_section
 from .formatting import unicode_math
 from .report_links import check_references, resolve_links
 from .report_text import MAX_LINE, whole_sentences, wrap_prose
 
-__all__ = ["PARTS", "render", "render_pages", "pinned_versions", "all_verdicts", "check_references", "known_ids",
-           "page_of", "MAX_HEADLINES", "HEADLINE_CHARS"]
+__all__ = [
+    "PARTS",
+    "render",
+    "render_pages",
+    "pinned_versions",
+    "all_verdicts",
+    "check_references",
+    "known_ids",
+    "page_of",
+    "MAX_HEADLINES",
+    "HEADLINE_CHARS",
+]
 
 PACKAGES = ("numpy", "scipy", "sympy", "cvxpy", "clarabel", "matplotlib", "hypothesis", "pytest")
 ROOT = Path(__file__).resolve().parent.parent
@@ -42,8 +53,11 @@ ROOT = Path(__file__).resolve().parent.parent
 #: the last, the project's own work beyond the thesis, is never counted
 PARTS = (
     ("ch1", "Chapter 1: motivation (Luenberger and Utkin observers)", ("ch1",)),
-    ("ch2", "Chapter 2: observers review (functional, Darouach, reduced-order, Utkin; the comparison study)",
-     ("ch2", "ch2_comparison")),
+    (
+        "ch2",
+        "Chapter 2: observers review (functional, Darouach, reduced-order, Utkin; the comparison study)",
+        ("ch2", "ch2_comparison"),
+    ),
     ("ch3", "Chapter 3: neutral-delay systems", ("ch3",)),
     ("ch4", "Chapter 4: unknown inputs and the PMSM drive", ("ch4",)),
     ("ch5", "Chapter 5: Lipschitz nonlinear systems", ("ch5",)),
@@ -134,7 +148,7 @@ def _row(fixed: list[str], flexible: list[str | None], order: list[int]) -> str:
     floor = [min(_shown_len(t), len(ONLY_IN_EVIDENCE)) for t in texts]
     cells = []
     for k, t in enumerate(texts):
-        budget = room - sum(_shown_len(c) for c in cells) - sum(floor[k + 1:])
+        budget = room - sum(_shown_len(c) for c in cells) - sum(floor[k + 1 :])
         cells.append(_fit(t, budget) if t else "—")
     out = list(fixed)
     for pos, c in sorted(zip(order, cells)):
@@ -176,8 +190,7 @@ def scoreboard(by_chapter) -> list[str]:
     """One row per part of the thesis (linked to its page); ERRATUM split by kind, DIFFERS by
     reading/choice dependence; uncounted entries (choices, data, derived summaries) apart."""
     ekinds, dkinds = list(ERRATUM_KINDS), list(DIFFERS_KINDS)
-    cols = ([REPRODUCED, ERRATUM] + [("e", k) for k in ekinds] + [DIFFERS] + [("d", k) for k in dkinds]
-            + [NOT_CHECKABLE])
+    cols = [REPRODUCED, ERRATUM] + [("e", k) for k in ekinds] + [DIFFERS] + [("d", k) for k in dkinds] + [NOT_CHECKABLE]
     head = "| part | claims | " + " | ".join(_score_head(c) for c in cols) + " |"
     rows = [head, "|" + "---|" * (2 + len(cols))]
     total = dict.fromkeys(cols, 0)
@@ -220,17 +233,24 @@ def headlines(by_chapter) -> list[str]:
     out = []
     for v in sorted(marked, key=_kind_rank):  # stable: thesis order within a kind
         if not isinstance(v.headline, str):
-            raise ValueError(f"claim {v.id}: a headline needs its sentence (headline = \"...\" in its claims file)")
-        said = (_cell(v.headline) if v.verdict != REPRODUCED else
-                "marked as a headline erratum, it now REPRODUCES: its headline sentence is withheld.")
+            raise ValueError(f'claim {v.id}: a headline needs its sentence (headline = "..." in its claims file)')
+        said = (
+            _cell(v.headline)
+            if v.verdict != REPRODUCED
+            else "marked as a headline erratum, it now REPRODUCES: its headline sentence is withheld."
+        )
         out.append(f"- **{v.label}** {_cell(v.where)}: {said} ({_link(v.id)})")
     return out
 
 
 def own_findings(results) -> list[str]:
     """The project's own findings marked as headlines (beyond the thesis, never counted), linked."""
-    return [f"- **{_cell(f.title)}** ([`{f.id}`](@#{_anchor(f.id)}))" for r in results for f in r.findings
-            if getattr(f, "headline", False)]
+    return [
+        f"- **{_cell(f.title)}** ([`{f.id}`](@#{_anchor(f.id)}))"
+        for r in results
+        for f in r.findings
+        if getattr(f, "headline", False)
+    ]
 
 
 def errata_by_kind(by_chapter) -> list[str]:
@@ -265,8 +285,13 @@ def errata_table(verdicts: list[Verdict]) -> list[str]:
     for v in verdicts:
         printed = v.short or (v.printed if v.kind == "number" else v.statement)
         corrected = v.correction or (v.recomputed if v.kind == "number" else v.note)
-        rows.append(_row([f"[`{v.id}`](@#{_anchor(v.id)})", _cell(v.where)],
-                         [printed, corrected, readings_cell(v), "; ".join(v.checked_by)], [2, 3, 4, 5]))
+        rows.append(
+            _row(
+                [f"[`{v.id}`](@#{_anchor(v.id)})", _cell(v.where)],
+                [printed, corrected, readings_cell(v), "; ".join(v.checked_by)],
+                [2, 3, 4, 5],
+            )
+        )
     return rows
 
 
@@ -284,8 +309,13 @@ def claims_table(verdicts: list[Verdict]) -> list[str]:
     for v in verdicts:
         dep = f" Depends on: {', '.join(v.depends_on)}." if v.depends_on else ""
         printed = v.short or (v.printed if v.kind in ("number", "choice", "data") else v.statement)
-        rows.append(_row([f"<a id=\"{_anchor(v.id)}-row\"></a>[`{v.id}`](@#{_anchor(v.id)})", _cell(v.where),
-                          _mark(v)], [printed, v.recomputed, (v.note or "") + dep], [2, 3, 5]))
+        rows.append(
+            _row(
+                [f'<a id="{_anchor(v.id)}-row"></a>[`{v.id}`](@#{_anchor(v.id)})', _cell(v.where), _mark(v)],
+                [printed, v.recomputed, (v.note or "") + dep],
+                [2, 3, 5],
+            )
+        )
     return rows
 
 
@@ -302,16 +332,27 @@ def evidence(verdicts: list[Verdict]) -> list[str]:
     correction, evidence, choices and the computations that checked it (in ``<details>``)."""
     out = []
     for v in verdicts:
-        shown = [f"*Printed:* {v.printed}" + ("" if v.printed.endswith(".") else "."),
-                 v.statement and f"*Statement:* {v.statement}",
-                 v.recomputed and f"*Recomputed:* {v.recomputed}" + ("" if v.recomputed.endswith(".") else "."),
-                 v.note]
-        out.append(f"<a id=\"{_anchor(v.id)}\"></a>**`{v.id}`** ({_cell(v.where)}; {v.label}; "
-                   f"[row](@#{_anchor(v.id)}-row)). " + _cell(" ".join(x for x in shown if x)))
+        shown = [
+            f"*Printed:* {v.printed}" + ("" if v.printed.endswith(".") else "."),
+            v.statement and f"*Statement:* {v.statement}",
+            v.recomputed and f"*Recomputed:* {v.recomputed}" + ("" if v.recomputed.endswith(".") else "."),
+            v.note,
+        ]
+        out.append(
+            f'<a id="{_anchor(v.id)}"></a>**`{v.id}`** ({_cell(v.where)}; {v.label}; '
+            f"[row](@#{_anchor(v.id)}-row)). " + _cell(" ".join(x for x in shown if x))
+        )
         out.append("")
-        body = [x for x in (v.correction and f"Correction: {v.correction}", v.evidence,
-                            v.choices and f"Checked over the choices: {v.choices}.",
-                            v.checked_by and f"Checked by: {'; '.join(v.checked_by)}.") if x]
+        body = [
+            x
+            for x in (
+                v.correction and f"Correction: {v.correction}",
+                v.evidence,
+                v.choices and f"Checked over the choices: {v.choices}.",
+                v.checked_by and f"Checked by: {'; '.join(v.checked_by)}.",
+            )
+            if x
+        ]
         if body:
             out.append("<details><summary>evidence</summary>\n\n" + _cell(" ".join(body)) + "\n\n</details>")
             out.append("")
@@ -320,19 +361,24 @@ def evidence(verdicts: list[Verdict]) -> list[str]:
 
 # --------------------------------------------------------------- sections
 def _nav() -> str:
-    return (f"[Front page](@{FRONT}) · [errata](@{ERRATA_PAGE}) · [figures](@{FIGURES_PAGE}) · "
-            f"[campaign](@{CAMPAIGN_PAGE}) · parts: " + " · ".join(f"[{pid}](@{page_of(pid)})" for pid, _, _ in PARTS))
+    return (
+        f"[Front page](@{FRONT}) · [errata](@{ERRATA_PAGE}) · [figures](@{FIGURES_PAGE}) · "
+        f"[campaign](@{CAMPAIGN_PAGE}) · parts: " + " · ".join(f"[{pid}](@{page_of(pid)})" for pid, _, _ in PARTS)
+    )
 
 
 def part_page(pid, title, chapter_ids, by_chapter, results) -> list[str]:
     """The page of one part of the thesis: everything about it."""
     ver = _part_verdicts(by_chapter, chapter_ids)
-    L = [f"<a id=\"part-{pid}\"></a>", f"# {title}", "", _nav(), ""]
+    L = [f'<a id="part-{pid}"></a>', f"# {title}", "", _nav(), ""]
     if not ver and not any(r.chapter in chapter_ids for r in results):
         return L + ["Not covered in this run.", ""] + schematics_of(pid, results)
     L += [_counts_line(ver, pid), ""]
-    groups = (("Reproduction: printed values", ("number",)), ("Replication: behaviours and theorems", ("behaviour", "theorem")),
-              ("Derivations (symbolic re-derivation of each step)", ("derivation",)))
+    groups = (
+        ("Reproduction: printed values", ("number",)),
+        ("Replication: behaviours and theorems", ("behaviour", "theorem")),
+        ("Derivations (symbolic re-derivation of each step)", ("derivation",)),
+    )
     for head, kinds in groups:
         sub = [v for v in ver if v.kind in kinds and v.counted]
         if sub:
@@ -344,8 +390,11 @@ def part_page(pid, title, chapter_ids, by_chapter, results) -> list[str]:
     L += readings_section(ver)
     apart = [v for v in ver if not v.counted and not v.derived_from]
     if apart:
-        head = ("Values computed here (the thesis prints none of them; not counted)" if pid in OWN_PARTS else
-                "Design choices, given data and values the thesis does not print (not counted)")
+        head = (
+            "Values computed here (the thesis prints none of them; not counted)"
+            if pid in OWN_PARTS
+            else "Design choices, given data and values the thesis does not print (not counted)"
+        )
         L += [f"## {head}", ""] + claims_table(apart) + [""]
     for res in (r for r in results if r.chapter in chapter_ids):
         L += _result_sections(res, ver)
@@ -358,11 +407,17 @@ def part_page(pid, title, chapter_ids, by_chapter, results) -> list[str]:
 def _counts_line(ver: list[Verdict], pid: str) -> str:
     counted = [v for v in ver if v.counted]
     if pid in OWN_PARTS or not counted:
-        return ("The project's own results: the thesis prints none of these values, so nothing here is counted."
-                if pid in OWN_PARTS else "No counted claim in this part.")
+        return (
+            "The project's own results: the thesis prints none of these values, so nothing here is counted."
+            if pid in OWN_PARTS
+            else "No counted claim in this part."
+        )
     by = {k: sum(v.verdict == k for v in counted) for k in COUNTED}
-    return (f"{len(counted)} claims counted: " + ", ".join(f"{n} {k}" for k, n in by.items())
-            + f"; {len(ver) - len(counted)} entries not counted.")
+    return (
+        f"{len(counted)} claims counted: "
+        + ", ".join(f"{n} {k}" for k, n in by.items())
+        + f"; {len(ver) - len(counted)} entries not counted."
+    )
 
 
 def _result_sections(res, ver) -> list[str]:
@@ -387,7 +442,7 @@ def _result_sections(res, ver) -> list[str]:
 def _finding_line(x) -> str:
     """A 'beyond the thesis' paragraph; a project finding (``Finding``) gets an anchor of its id."""
     if hasattr(x, "id"):
-        return f"<a id=\"{_anchor(x.id)}\"></a>**{_cell(x.title)}** {_cell(x.text)}"
+        return f'<a id="{_anchor(x.id)}"></a>**{_cell(x.title)}** {_cell(x.text)}'
     return _cell(x)
 
 
@@ -404,9 +459,12 @@ def readings_section(ver: list[Verdict]) -> list[str]:
     for q in dict.fromkeys(reading(v.readings[0].reading).question for v in judged):
         rows = [v for v in judged if reading(v.readings[0].reading).question == q]
         used = [o.reading for o in rows[0].readings]
-        L += [f"*{_cell(QUESTIONS[q])}*", "",
-              "| id | verdict | " + " | ".join(f"[{_cell(reading(r).label)}](@#{_anchor(r)})" for r in used) + " |",
-              "|---|---|" + "---|" * len(used)]
+        L += [
+            f"*{_cell(QUESTIONS[q])}*",
+            "",
+            "| id | verdict | " + " | ".join(f"[{_cell(reading(r).label)}](@#{_anchor(r)})" for r in used) + " |",
+            "|---|---|" + "---|" * len(used),
+        ]
         for v in rows:
             by = {o.reading: o for o in v.readings}
             L.append(f"| {_link(v.id)} | {_mark(v)} | " + " | ".join(_mark_outcome(by[r]) for r in used) + " |")
@@ -426,22 +484,30 @@ def readings_definitions(by_chapter) -> list[str]:
                 users.setdefault(o.reading, []).append(v.id)
     if not users:
         return []
-    L = ["## Readings", "",
-         "Where the thesis admits more than one consistent reading, each is a named object shared by every claim it "
-         "affects; a claim is computed and judged under all the readings of its question.", ""]
+    L = [
+        "## Readings",
+        "",
+        "Where the thesis admits more than one consistent reading, each is a named object shared by every claim it "
+        "affects; a claim is computed and judged under all the readings of its question.",
+        "",
+    ]
     for q, text in QUESTIONS.items():
         rs = [r for r in READINGS.values() if r.question == q and r.id in users]
         if not rs:
             continue
         L.append(f"- *{_cell(text)}*")
-        L += [f"  - <a id=\"{_anchor(r.id)}\"></a>`{r.id}` ({_cell(r.label)}): {_cell(r.text)} *Why:* {_cell(r.why)} "
-              f"Claims: {', '.join(_link(c) for c in users[r.id])}." for r in rs]
+        L += [
+            f'  - <a id="{_anchor(r.id)}"></a>`{r.id}` ({_cell(r.label)}): {_cell(r.text)} *Why:* {_cell(r.why)} '
+            f"Claims: {', '.join(_link(c) for c in users[r.id])}."
+            for r in rs
+        ]
     return L + [""]
 
 
 def _mark_outcome(o) -> str:
-    return (o.verdict if o.verdict == REPRODUCED else f"**{o.verdict}**") + (f" ({o.erratum_kind})" if o.erratum_kind
-                                                                          else "")
+    return (o.verdict if o.verdict == REPRODUCED else f"**{o.verdict}**") + (
+        f" ({o.erratum_kind})" if o.erratum_kind else ""
+    )
 
 
 def _figure_block(f) -> list[str]:
@@ -452,10 +518,18 @@ def _figure_block(f) -> list[str]:
     quote = f" Thesis caption: *{_cell(thesis_caption(number))}*" if number else ""
     text = f.quote or (text_quote(number) if number else "")
     said = f" The text says: “{_cell(text)}”" if text else ""
-    return [f"<a id=\"{_fig_anchor(f.name)}\"></a>", "", f"![{f.name}](@figures/svg/{f.name}.svg)", "",
-            f"{head} ([PDF](@figures/pdf/{f.name}.pdf)).{quote}{said} Ours: {_cell(f.caption)} Supports: "
-            + ", ".join(_link(c) for c in f.claims) + ". Assumptions: " + (", ".join(f"`{a}`" for a in f.assumptions)
-                                                                          or "none") + ".", ""]
+    return [
+        f'<a id="{_fig_anchor(f.name)}"></a>',
+        "",
+        f"![{f.name}](@figures/svg/{f.name}.svg)",
+        "",
+        f"{head} ([PDF](@figures/pdf/{f.name}.pdf)).{quote}{said} Ours: {_cell(f.caption)} Supports: "
+        + ", ".join(_link(c) for c in f.claims)
+        + ". Assumptions: "
+        + (", ".join(f"`{a}`" for a in f.assumptions) or "none")
+        + ".",
+        "",
+    ]
 
 
 def _thesis_number(name: str) -> str | None:
@@ -476,9 +550,15 @@ def schematics_of(pid: str, results) -> list[str]:
     schem = [e for e in index.entries(results) if e.status == "redrawn schematic" and _part_of_number(e.number) == pid]
     L = ["## Schematic figures (redrawn)", ""] if schem else []
     for e in schem:
-        L += [f"<a id=\"{_fig_anchor(e.name)}\"></a>", "", f"![{e.name}](@figures/svg/{e.name}.svg)", "",
-              f"**Figure {e.number}** ([PDF](@figures/pdf/{e.name}.pdf)). Thesis caption: *{_cell(e.thesis_caption)}* "
-              f"Drawn: {_cell(e.note)}", ""]
+        L += [
+            f'<a id="{_fig_anchor(e.name)}"></a>',
+            "",
+            f"![{e.name}](@figures/svg/{e.name}.svg)",
+            "",
+            f"**Figure {e.number}** ([PDF](@figures/pdf/{e.name}.pdf)). Thesis caption: *{_cell(e.thesis_caption)}* "
+            f"Drawn: {_cell(e.note)}",
+            "",
+        ]
     return L
 
 
@@ -487,31 +567,54 @@ def front_page(by_chapter, results, bench_link: str) -> list[str]:
     """REPORT.md: what a reviewer reads first (at most 300 lines)."""
     own, marked = own_findings(results), headlines(by_chapter)
     if len(own) + len(marked) > MAX_HEADLINES:
-        raise ValueError(f"{len(own) + len(marked)} headline findings (at most {MAX_HEADLINES} on the front page): "
-                         "unmark some (headline in the claims files, Finding.headline)")
-    L = ["# Replication report", "",
-         "N. Nikraz, *Sliding Mode Functional Observers for Classes of Linear and Non-Linear Systems*, PhD thesis, 2008.",
-         "",
-         "Generated by `make replicate` (`python -m replication replicate`); do not edit by hand. Every recomputed value "
-         "was produced by running the code when these pages were written; every verdict was computed by the rules "
-         "at the end of this page, none was written by hand. This page is the summary; each part of the thesis has "
-         "its own page with the claim tables, figures and the evidence of every claim (links below).", "",
-         "## Scoreboard", ""]
-    L += scoreboard(by_chapter) + ["", "Design choices, given data and values the thesis does not print are listed in "
-                                   "each part's page but not counted.", "", "## Headline findings", ""]
+        raise ValueError(
+            f"{len(own) + len(marked)} headline findings (at most {MAX_HEADLINES} on the front page): "
+            "unmark some (headline in the claims files, Finding.headline)"
+        )
+    L = [
+        "# Replication report",
+        "",
+        "N. Nikraz, *Sliding Mode Functional Observers for Classes of Linear and Non-Linear Systems*, PhD thesis, 2008.",
+        "",
+        "Generated by `make replicate` (`python -m replication replicate`); do not edit by hand. Every recomputed value "
+        "was produced by running the code when these pages were written; every verdict was computed by the rules "
+        "at the end of this page, none was written by hand. This page is the summary; each part of the thesis has "
+        "its own page with the claim tables, figures and the evidence of every claim (links below).",
+        "",
+        "## Scoreboard",
+        "",
+    ]
+    L += scoreboard(by_chapter) + [
+        "",
+        "Design choices, given data and values the thesis does not print are listed in "
+        "each part's page but not counted.",
+        "",
+        "## Headline findings",
+        "",
+    ]
     if own:
         L += ["This project's own findings (beyond the thesis; not verdicts on it, never counted):", ""] + own + [""]
     L += ["Errata marked as headlines:", ""] + (marked or ["- (none marked)"]) + [""]
-    L += ["## Errata by kind", "",
-          f"Counts of every claim that does not hold as printed, each with its most important case; all of them, with "
-          f"the readings and the computations that checked them, are on [the errata page](@{ERRATA_PAGE}).", ""]
+    L += [
+        "## Errata by kind",
+        "",
+        f"Counts of every claim that does not hold as printed, each with its most important case; all of them, with "
+        f"the readings and the computations that checked them, are on [the errata page](@{ERRATA_PAGE}).",
+        "",
+    ]
     L += errata_by_kind(by_chapter) + ["", "## Pages", ""]
-    L += [f"- [{title}](@{page_of(pid)})" + (" — the project's own results on the thesis' future work, never counted"
-                                             if pid in OWN_PARTS else "") for pid, title, _ in PARTS]
-    L += [f"- [Errata](@{ERRATA_PAGE}): the full table (audit view) and the readings",
-          f"- [Figure index](@{FIGURES_PAGE}): every figure with its thesis caption, script and the claims it supports",
-          f"- [Campaign](@{CAMPAIGN_PAGE}): every \"iff\" and special case on many seeded systems (`make campaign`)",
-          f"- [Benchmark]({bench_link}): timings are kept out of the report (`make bench`)", ""]
+    L += [
+        f"- [{title}](@{page_of(pid)})"
+        + (" — the project's own results on the thesis' future work, never counted" if pid in OWN_PARTS else "")
+        for pid, title, _ in PARTS
+    ]
+    L += [
+        f"- [Errata](@{ERRATA_PAGE}): the full table (audit view) and the readings",
+        f"- [Figure index](@{FIGURES_PAGE}): every figure with its thesis caption, script and the claims it supports",
+        f'- [Campaign](@{CAMPAIGN_PAGE}): every "iff" and special case on many seeded systems (`make campaign`)',
+        f"- [Benchmark]({bench_link}): timings are kept out of the report (`make bench`)",
+        "",
+    ]
     L += compact_figure_index(results) + _rules() + ["## Environment", ""] + environment_lines() + [""]
     return L
 
@@ -519,14 +622,20 @@ def front_page(by_chapter, results, bench_link: str) -> list[str]:
 def errata_page(by_chapter) -> list[str]:
     """report/errata.md: every counted erratum, by kind, with its audit columns; the readings."""
     errata = [v for v in _thesis_verdicts(by_chapter) if v.verdict == ERRATUM and v.counted]
-    L = ["# Errata", "", _nav(), "",
-         f"Every claim that does not hold as printed, once ({len(errata)} in all), by kind from the most serious; "
-         "*readings* gives the verdict under each reading the claim was judged under, *checked by* the independent "
-         "computations that agree on it. The verdict rules are on [the front page](@REPORT.md#rules).", ""]
+    L = [
+        "# Errata",
+        "",
+        _nav(),
+        "",
+        f"Every claim that does not hold as printed, once ({len(errata)} in all), by kind from the most serious; "
+        "*readings* gives the verdict under each reading the claim was judged under, *checked by* the independent "
+        "computations that agree on it. The verdict rules are on [the front page](@REPORT.md#rules).",
+        "",
+    ]
     for kind in KIND_ORDER:
         of = [v for v in errata if v.erratum_kind == kind]
         if of:
-            L += [f"<a id=\"{_kind_anchor(kind)}\"></a>", "", f"## {kind} ({len(of)})", ""] + errata_table(of) + [""]
+            L += [f'<a id="{_kind_anchor(kind)}"></a>', "", f"## {kind} ({len(of)})", ""] + errata_table(of) + [""]
     return L + readings_definitions(by_chapter)
 
 
@@ -536,15 +645,23 @@ def compact_figure_index(results) -> list[str]:
 
     shown = {f.name for r in results for f in r.figures}
     shown |= {e.name for e in index.entries(results) if e.status == "redrawn schematic"}
-    rows = ["## Figure index", "",
-            f"Every figure of the thesis and beyond it; captions, scripts and claims in [the full index](@{FIGURES_PAGE}),"
-            " all figures in one PDF: [figures/pdf/review.pdf](@figures/pdf/review.pdf).", "",
-            "| figure | status | files |", "|---|---|---|"]
+    rows = [
+        "## Figure index",
+        "",
+        f"Every figure of the thesis and beyond it; captions, scripts and claims in [the full index](@{FIGURES_PAGE}),"
+        " all figures in one PDF: [figures/pdf/review.pdf](@figures/pdf/review.pdf).",
+        "",
+        "| figure | status | files |",
+        "|---|---|---|",
+    ]
     for e in index.entries(results) + index.extra_figures(results):
         name = e.number or e.name
         label = f"[{name}](@#{_fig_anchor(e.name)})" if e.name in shown else name
-        files = ("—" if e.status == "not regenerable" else
-                 f"[PDF](@figures/pdf/{e.name}.pdf), [SVG](@figures/svg/{e.name}.svg)")
+        files = (
+            "—"
+            if e.status == "not regenerable"
+            else f"[PDF](@figures/pdf/{e.name}.pdf), [SVG](@figures/svg/{e.name}.svg)"
+        )
         rows.append(f"| {label} | {e.status} | {files} |")
     return rows + [""]
 
@@ -556,14 +673,23 @@ def figures_page(results) -> list[str]:
 
     shown = {f.name for r in results for f in r.figures}
     shown |= {e.name for e in index.entries(results) if e.status == "redrawn schematic"}
-    L = ["# Figure index", "", _nav(), "",
-         "Every figure of the thesis (its List of Figures), what became of it here, and the review PDF with all of "
-         "them: [figures/pdf/review.pdf](@figures/pdf/review.pdf).", ""]
+    L = [
+        "# Figure index",
+        "",
+        _nav(),
+        "",
+        "Every figure of the thesis (its List of Figures), what became of it here, and the review PDF with all of "
+        "them: [figures/pdf/review.pdf](@figures/pdf/review.pdf).",
+        "",
+    ]
     for e in index.entries(results) + index.extra_figures(results):
         head = f"**Figure {e.number}**" if e.number else f"**{e.name}** (beyond the thesis)"
         where = f" Shown [in its part](@#{_fig_anchor(e.name)})." if e.name in shown else ""
-        files = ("" if e.status == "not regenerable" else
-                 f" Files: [PDF](@figures/pdf/{e.name}.pdf), [SVG](@figures/svg/{e.name}.svg).")
+        files = (
+            ""
+            if e.status == "not regenerable"
+            else f" Files: [PDF](@figures/pdf/{e.name}.pdf), [SVG](@figures/svg/{e.name}.svg)."
+        )
         caption = f" Thesis caption: *{_cell(e.thesis_caption)}*" if e.thesis_caption else ""
         script = f" Script: `{e.script}`." if e.script else ""
         claims = f" Supports: {', '.join(_link(c) for c in e.claims)}." if e.claims else ""
@@ -578,7 +704,9 @@ def campaign_page(campaign) -> list[str]:
 
 
 # ---------------------------------------------------------------- render
-def render_pages(chapters, symbolic_steps, bench_link: str = "BENCH.md", campaign: dict | None = None) -> dict[str, str]:
+def render_pages(
+    chapters, symbolic_steps, bench_link: str = "BENCH.md", campaign: dict | None = None
+) -> dict[str, str]:
     """Every page of the report, its links resolved and checked.
 
     Parameters
@@ -660,38 +788,43 @@ def known_ids(by_chapter, results) -> set[str]:
 
 
 def _rules() -> list[str]:
-    return ["<a id=\"rules\"></a>", "", "## How to read a verdict", "",
-            "- **REPRODUCED**: the recomputed value agrees with the printed one within half a unit of the last printed "
-            "digit (a printed integer must equal the exact rational recomputation), and the printed statement needs no "
-            "correction; a behaviour or theorem is confirmed as printed by an independent test; a derivation step is "
-            "verified as printed by sympy.",
-            "- **ERRATUM**: the printed value or statement is shown wrong: substituted into a constraint the theorem "
-            "requires it leaves a residual the recomputed value does not (both residuals are shown); a counterexample "
-            "to a theorem; or a statement or derivation that holds only after a correction (shown). Each erratum has a "
-            "kind: typo, proof gap, false statement, data error, inconsistency.",
-            "- **DIFFERS**: they disagree and neither is shown wrong; the note says what was tried.",
-            "- **NOT CHECKABLE**: the thesis lacks what is needed; the note says what is missing.",
-            "",
-            "Erratum kinds: *typo* (a slip of notation, sign, index or dimension; the statement holds once it is "
-            "fixed), *proof gap* (the argument does not establish the step; it holds for another reason or with "
-            "another hypothesis), *false statement* (wrong as stated under every reading: a counterexample exists), "
-            "*data error* (a printed number of a worked example is wrong), *inconsistency* (the text's own choice "
-            "departs from its own stated rule or recommendation; nothing mathematical is false).",
-            "",
-            "- **Readings.** Where the text admits more than one consistent reading, a claim is computed and judged "
-            "under every one: the same verdict under all is the verdict; a split is **DIFFERS (reading-dependent)** "
-            "with every result in its part's readings table. A false statement fails under every reading.",
-            "- **Choice invariance.** A verdict resting on a non-unique object (an LMI certificate, Z2, a generalised "
-            "inverse, a controller structure, a horizon) records the choices it was checked over; if the outcome "
-            "changes with the choice it is **DIFFERS (choice-dependent)** with the range.",
-            "- **Derived verdicts.** A summary judged by the claims it summarises is shown with them and not counted.",
-            "- **Checked by.** Every counted false statement and data error names two independent computations that "
-            "agree (errata page).",
-            "",
-            "*Reproduction* (same data and computation: the printed numbers) is kept apart from *replication* (the "
-            "claim tested independently: simulations, random systems, exact arithmetic), as ReScience does. Choices the "
-            "thesis leaves open are listed as assumptions, with the claims that depend on them.", ""]
-
+    return [
+        '<a id="rules"></a>',
+        "",
+        "## How to read a verdict",
+        "",
+        "- **REPRODUCED**: the recomputed value agrees with the printed one within half a unit of the last printed "
+        "digit (a printed integer must equal the exact rational recomputation), and the printed statement needs no "
+        "correction; a behaviour or theorem is confirmed as printed by an independent test; a derivation step is "
+        "verified as printed by sympy.",
+        "- **ERRATUM**: the printed value or statement is shown wrong: substituted into a constraint the theorem "
+        "requires it leaves a residual the recomputed value does not (both residuals are shown); a counterexample "
+        "to a theorem; or a statement or derivation that holds only after a correction (shown). Each erratum has a "
+        "kind: typo, proof gap, false statement, data error, inconsistency.",
+        "- **DIFFERS**: they disagree and neither is shown wrong; the note says what was tried.",
+        "- **NOT CHECKABLE**: the thesis lacks what is needed; the note says what is missing.",
+        "",
+        "Erratum kinds: *typo* (a slip of notation, sign, index or dimension; the statement holds once it is "
+        "fixed), *proof gap* (the argument does not establish the step; it holds for another reason or with "
+        "another hypothesis), *false statement* (wrong as stated under every reading: a counterexample exists), "
+        "*data error* (a printed number of a worked example is wrong), *inconsistency* (the text's own choice "
+        "departs from its own stated rule or recommendation; nothing mathematical is false).",
+        "",
+        "- **Readings.** Where the text admits more than one consistent reading, a claim is computed and judged "
+        "under every one: the same verdict under all is the verdict; a split is **DIFFERS (reading-dependent)** "
+        "with every result in its part's readings table. A false statement fails under every reading.",
+        "- **Choice invariance.** A verdict resting on a non-unique object (an LMI certificate, Z2, a generalised "
+        "inverse, a controller structure, a horizon) records the choices it was checked over; if the outcome "
+        "changes with the choice it is **DIFFERS (choice-dependent)** with the range.",
+        "- **Derived verdicts.** A summary judged by the claims it summarises is shown with them and not counted.",
+        "- **Checked by.** Every counted false statement and data error names two independent computations that "
+        "agree (errata page).",
+        "",
+        "*Reproduction* (same data and computation: the printed numbers) is kept apart from *replication* (the "
+        "claim tested independently: simulations, random systems, exact arithmetic), as ReScience does. Choices the "
+        "thesis leaves open are listed as assumptions, with the claims that depend on them.",
+        "",
+    ]
 
 
 def pinned_versions() -> dict[str, str]:

@@ -6,6 +6,7 @@ REPORT.md), without knowing which page they end up on.  :func:`resolve_links` tu
 relative links once every page exists (an anchor is looked up on the page that defines it), and
 :func:`check_references` refuses pages with a link that does not resolve or an id nothing defines.
 """
+
 from __future__ import annotations
 
 import posixpath
@@ -132,5 +133,7 @@ def check_references(pages: dict[str, str] | str, known: set[str]) -> None:
     # ids in prose, not the page names of links
     unknown = sorted({m for text in pages.values() for m in MENTION.findall(_LINK.sub("]", text))} - known)
     if dangling or unknown:
-        raise ValueError(f"the report has unresolved references: links to missing anchors {dangling[:10]}, "
-                         f"unknown ids {unknown[:10]}")
+        raise ValueError(
+            f"the report has unresolved references: links to missing anchors {dangling[:10]}, "
+            f"unknown ids {unknown[:10]}"
+        )

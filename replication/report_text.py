@@ -5,6 +5,7 @@ fit (and a link to the full text in the evidence), or only that link.  A prose l
 :data:`MAX_LINE` is wrapped (Markdown joins the lines of a paragraph again, so the page reads
 the same); tables cannot be wrapped, so their cells are given budgets instead.
 """
+
 from __future__ import annotations
 
 import re
@@ -17,8 +18,28 @@ MAX_LINE = 400
 #: the width long prose lines are wrapped at
 WRAP_WIDTH = 120
 #: words that end with a full stop without ending a sentence
-_ABBREVIATIONS = frozenset({"e.g", "i.e", "cf", "fig", "figs", "eq", "eqs", "vs", "resp", "approx", "ch", "sec",
-                            "pp", "al", "ref", "refs", "thm", "cor"})
+_ABBREVIATIONS = frozenset(
+    {
+        "e.g",
+        "i.e",
+        "cf",
+        "fig",
+        "figs",
+        "eq",
+        "eqs",
+        "vs",
+        "resp",
+        "approx",
+        "ch",
+        "sec",
+        "pp",
+        "al",
+        "ref",
+        "refs",
+        "thm",
+        "cor",
+    }
+)
 #: a full stop, question or exclamation mark, its closing quotes/brackets, then a space
 _END = re.compile(r"[.!?][)\]”’\"']*(?=\s)")
 _OPEN, _CLOSE = "([{", ")]}"
@@ -119,8 +140,14 @@ def _wrap_line(line: str) -> list[str]:
     lead = " " * (len(line) - len(line.lstrip()))
     item = re.match(r"\s*(?:[-*+]|\d+[.)])\s+", line)
     indent = " " * item.end() if item else lead
-    lines = textwrap.wrap(line.strip(), WRAP_WIDTH, initial_indent=lead, subsequent_indent=indent,
-                          break_long_words=False, break_on_hyphens=False)
+    lines = textwrap.wrap(
+        line.strip(),
+        WRAP_WIDTH,
+        initial_indent=lead,
+        subsequent_indent=indent,
+        break_long_words=False,
+        break_on_hyphens=False,
+    )
     merged = lines[:1]
     for ln in lines[1:]:  # never let a continuation line open a block of its own
         if _RISKY_START.match(ln.strip()):

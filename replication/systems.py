@@ -6,6 +6,7 @@ measured value and the tolerance.  Matrices are kept in floating point and, beca
 thesis data and typed JSON numbers are decimals, also as exact rationals (the decimal
 that was written), so that the examples can be decided in exact arithmetic too.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -69,8 +70,9 @@ class _ScaledExact(_LazyExact):
         return val
 
 
-def _mat(M, name: str, rows: int | None = None, cols: int | None = None, why: str = "n, the size of A"
-         ) -> tuple[np.ndarray, sp.Matrix | None]:
+def _mat(
+    M, name: str, rows: int | None = None, cols: int | None = None, why: str = "n, the size of A"
+) -> tuple[np.ndarray, sp.Matrix | None]:
     if is_sympy_matrix(M):
         exact = sp.Matrix(M)
         a = np.array(exact.evalf(), dtype=float).reshape(exact.shape)
@@ -83,8 +85,9 @@ def _mat(M, name: str, rows: int | None = None, cols: int | None = None, why: st
     if rows is not None and a.shape[0] != rows:
         raise InvalidSystem(f"{name}: expected {rows} rows ({why}), got {a.shape[0]} (shape {a.shape[0]}x{a.shape[1]})")
     if cols is not None and a.shape[1] != cols:
-        raise InvalidSystem(f"{name}: expected {cols} columns ({why}), got {a.shape[1]} "
-                            f"(shape {a.shape[0]}x{a.shape[1]})")
+        raise InvalidSystem(
+            f"{name}: expected {cols} columns ({why}), got {a.shape[1]} (shape {a.shape[0]}x{a.shape[1]})"
+        )
     if not np.all(np.isfinite(a)):
         raise InvalidSystem(f"{name}: contains NaN or Inf entries")
     return a, exact
@@ -97,7 +100,8 @@ def _full_row_rank(a: np.ndarray, name: str, where: str) -> None:
     if d.rank != a.shape[0]:
         raise InvalidSystem(
             f"{name}: standing assumption {where} Rank({name}) = {a.shape[0]} violated: numerical rank {d.rank} "
-            f"({d.describe()}, {a.shape[0]} rows)")
+            f"({d.describe()}, {a.shape[0]} rows)"
+        )
 
 
 class _SystemMixin:
@@ -209,7 +213,7 @@ class NeutralSystem(_SystemMixin):
     dt: float | None = None
 
     @classmethod
-    def from_matrices(cls, E, A, Ad, F, B, C, L) -> "NeutralSystem":
+    def from_matrices(cls, E, A, Ad, F, B, C, L) -> NeutralSystem:
         A_, Ax = _square(A, "A")
         n = A_.shape[0]
         E_, Ex = _mat(E, "E", n, n)
@@ -244,7 +248,7 @@ class DescriptorSystem(_SystemMixin):
     dt: float | None = None
 
     @classmethod
-    def from_matrices(cls, E, A, B, C, L) -> "DescriptorSystem":
+    def from_matrices(cls, E, A, B, C, L) -> DescriptorSystem:
         E_, Ex = _mat(E, "E")
         _has_states(E_, "E")
         n, N = E_.shape
@@ -259,7 +263,7 @@ class DescriptorSystem(_SystemMixin):
         return cls(E_, A_, B_, C_, L_, _LazyExact(floats, dict(E=Ex, A=Ax, B=Bx, C=Cx, L=Lx)))
 
     @classmethod
-    def from_unknown_input(cls, Abar, B, D, Cbar, W, L) -> "DescriptorSystem":
+    def from_unknown_input(cls, Abar, B, D, Cbar, W, L) -> DescriptorSystem:
         """(6.1) → (6.2): x = [ω; d], E = [I_n 0], A = [Ā D], C = [C̄ W]."""
         Ab, Abx = _square(Abar, "Abar")
         n = Ab.shape[0]
@@ -331,7 +335,7 @@ class UnknownInputSystem(_SystemMixin):
         return self.D.shape[1]
 
     @classmethod
-    def from_matrices(cls, A, B, C, D, L) -> "UnknownInputSystem":
+    def from_matrices(cls, A, B, C, D, L) -> UnknownInputSystem:
         """Validate (4.1)–(4.3); matrices as nested lists, arrays or exact sympy matrices."""
         A_, Ax = _square(A, "A")
         n = A_.shape[0]
@@ -364,7 +368,7 @@ class LinearSystem(_SystemMixin):
         return self.A.shape[0]
 
     @classmethod
-    def from_matrices(cls, A, B, C, L) -> "LinearSystem":
+    def from_matrices(cls, A, B, C, L) -> LinearSystem:
         """Validate (2.8)–(2.10)."""
         A_, Ax = _square(A, "A")
         n = A_.shape[0]
@@ -408,7 +412,7 @@ class LipschitzSystem(_SystemMixin):
         return dict(A=self.A, B=self.B, C=self.C, L=self.L)
 
     @classmethod
-    def from_matrices(cls, A, B, C, L, gamma, f=None) -> "LipschitzSystem":
+    def from_matrices(cls, A, B, C, L, gamma, f=None) -> LipschitzSystem:
         """Validate (5.1) and Condition B's constant γ (5.19)."""
         A_, Ax = _square(A, "A")
         n = A_.shape[0]
@@ -419,7 +423,8 @@ class LipschitzSystem(_SystemMixin):
         _full_row_rank(L_, "L", "of Section 5.2")
         g = float(gamma) if isinstance(gamma, (int, float, np.floating)) and not isinstance(gamma, bool) else None
         if g is None or not (np.isfinite(g) and g > 0):
-            raise InvalidSystem(f"gamma: the Lipschitz constant of Condition B (5.19) must be a positive finite "
-                                f"number, got {gamma!r}")
+            raise InvalidSystem(
+                f"gamma: the Lipschitz constant of Condition B (5.19) must be a positive finite number, got {gamma!r}"
+            )
         floats = dict(A=A_, B=B_, C=C_, L=L_)
         return cls(A_, B_, C_, L_, g, _LazyExact(floats, dict(A=Ax, B=Bx, C=Cx, L=Lx)), f)

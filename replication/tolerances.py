@@ -4,6 +4,7 @@ Nothing else in ``replication`` writes a bare threshold: a decision that compare
 computed number with a limit imports the limit from here, so a reader can see in one
 place what "zero", "equal" and "on the imaginary axis" mean and why.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -206,7 +207,7 @@ APPROXIMATELY_RTOL = 0.25
 #: 1 % of the speed reference (the accuracy usually quoted for sensorless speed estimates).
 NEGLIGIBLE_FRACTION = 0.01
 #: "in the neighbourhood of X": within half a decade of X on a log scale (a factor √10).
-NEIGHBOURHOOD_FACTOR = 10.0 ** 0.5
+NEIGHBOURHOOD_FACTOR = 10.0**0.5
 #: "at least a decade apart": a ratio of at least 10 (compared exactly, in rationals).
 DECADE = 10
 

@@ -3,6 +3,7 @@
 Exits 1 iff a step the modules assert to hold (as printed or after its stated correction)
 did not hold; errata (status 'fails' on a step not asserted) do not change the exit code.
 """
+
 from __future__ import annotations
 
 import argparse

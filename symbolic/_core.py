@@ -12,6 +12,7 @@
   polynomial whose roots, with multiplicity, are the rank drops). Two matrices have equal
   rank at every complex ``s`` iff their ``RankFunction`` objects are equal (after offsets).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -21,8 +22,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import sympy as sp
-from sympy import (I as IMAG, MatAdd, MatMul, MatPow, Matrix, MatrixExpr,
-                   Poly, QQ, Rational, ZeroMatrix)
+from sympy import QQ, MatAdd, MatMul, MatPow, Matrix, MatrixExpr, Poly, Rational, ZeroMatrix
+from sympy import I as IMAG
 from sympy.matrices.normalforms import smith_normal_form
 from sympy.polys.matrices import DomainMatrix
 
@@ -76,12 +77,13 @@ def mlist(M) -> str:
 @dataclass(frozen=True)
 class Rule:
     """``lhs`` (a word of matrix atoms) may be replaced by ``rhs``; ``name`` is logged."""
+
     name: str
     lhs: tuple
     rhs: object
 
     @staticmethod
-    def of(name: str, lhs, rhs) -> "Rule":
+    def of(name: str, lhs, rhs) -> Rule:
         word = tuple(_split(lhs)[1]) if isinstance(lhs, MatrixExpr) else tuple(lhs)
         return Rule(name, word, rhs)
 
@@ -122,7 +124,7 @@ def rewrite(expr, rules: Sequence[Rule], max_rounds: int = 60):
             for rule in rules:
                 k = len(rule.lhs)
                 for i in range(len(atoms) - k + 1):
-                    if tuple(atoms[i:i + k]) == rule.lhs:
+                    if tuple(atoms[i : i + k]) == rule.lhs:
                         hit = (rule, i, k)
                         break
                 if hit:
@@ -134,10 +136,10 @@ def rewrite(expr, rules: Sequence[Rule], max_rounds: int = 60):
             if rule.name not in used:
                 used.append(rule.name)
             changed = True
-            left, right = atoms[:i], atoms[i + k:]
+            left, right = atoms[:i], atoms[i + k :]
             parts = [*left, rule.rhs, *right]
             new_terms.append(sp.expand((c * MatMul(*parts)).doit()) if len(parts) > 1 else c * rule.rhs)
-        expr = (MatAdd(*new_terms).doit() if new_terms else ZeroMatrix(*shape))
+        expr = MatAdd(*new_terms).doit() if new_terms else ZeroMatrix(*shape)
         if not changed:
             break
     return expr, used
@@ -224,7 +226,9 @@ def grid_shape_errors(grid, names: Sequence[str] | None = None) -> list[str]:
         w = grid[0][j].shape[1]
         for i in range(1, len(grid)):
             if not _eq(grid[i][j].shape[1], w):
-                errs.append(f"block ({i},{j}) = {grid[i][j]} has {grid[i][j].shape[1]} columns, block column {j} has {w}")
+                errs.append(
+                    f"block ({i},{j}) = {grid[i][j]} has {grid[i][j].shape[1]} columns, block column {j} has {w}"
+                )
     return errs
 
 
@@ -272,10 +276,11 @@ def stack(*blocks) -> Matrix:
 @dataclass(frozen=True)
 class RankFunction:
     """rank M(s0) = normal_rank - (multiplicity of s0 as a root of ``drop``) for every s0 in C."""
+
     normal_rank: int
     drop: Poly
 
-    def shifted(self, k: int) -> "RankFunction":
+    def shifted(self, k: int) -> RankFunction:
         return RankFunction(self.normal_rank + k, self.drop)
 
     def at(self, s0) -> int:
@@ -286,8 +291,11 @@ class RankFunction:
         return self.normal_rank - mult
 
     def __eq__(self, other):
-        return (isinstance(other, RankFunction) and self.normal_rank == other.normal_rank
-                and self.drop.monic() == other.drop.monic())
+        return (
+            isinstance(other, RankFunction)
+            and self.normal_rank == other.normal_rank
+            and self.drop.monic() == other.drop.monic()
+        )
 
     def __hash__(self):
         return hash((self.normal_rank, str(self.drop.monic().as_expr())))
@@ -370,8 +378,9 @@ class Outcome:
         return self.require(verdict[0] != "zero", f"{what}: unexpectedly zero")
 
 
-def make_step(*, id, chapter, labels, title, expected, detail, outcome: Outcome,
-              correction=None, counterexample=None, related=()) -> Step:
+def make_step(
+    *, id, chapter, labels, title, expected, detail, outcome: Outcome, correction=None, counterexample=None, related=()
+) -> Step:
     """Status ``expected`` if every check came out as the module asserts, else 'not verified'.
 
     An erratum step (expected 'fails') is not asserted to hold; if its counterexample could
@@ -384,6 +393,15 @@ def make_step(*, id, chapter, labels, title, expected, detail, outcome: Outcome,
     else:
         status, asserted = "not verified", True
         detail = f"{detail} NOT CONFIRMED: {'; '.join(outcome.problems)}"
-    return Step(id=id, chapter=chapter, labels=labels, title=title, status=status, detail=detail,
-                correction=correction, counterexample=counterexample, related_claims=tuple(related),
-                asserted=asserted)
+    return Step(
+        id=id,
+        chapter=chapter,
+        labels=labels,
+        title=title,
+        status=status,
+        detail=detail,
+        correction=correction,
+        counterexample=counterexample,
+        related_claims=tuple(related),
+        asserted=asserted,
+    )

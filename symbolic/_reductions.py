@@ -14,6 +14,7 @@ The proof post-multiplies by ``T = blkdiag([S1 S2], I)`` with ``S1 = L^+ = [S11 
 * the symbolic proofs of those block identities (``symbolic_*``), with named rewrite rules;
 * ``Family``: one exact rational instance of the skeleton, with the exact rank checks.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -22,8 +23,7 @@ from functools import cached_property
 import sympy as sp
 from sympy import Identity, Matrix, MatrixSymbol, ZeroMatrix
 
-from ._core import (Rule, bmul, grid_zero_test, rank_function, rank_holds_closed_rhp,
-                    s, stack, zero_test)
+from ._core import Rule, bmul, grid_zero_test, rank_function, rank_holds_closed_rhp, s, stack, zero_test
 
 # symbolic dimensions: N state width, p rows of L, rt rows of L1, k rows of Sigma, c extra columns
 N, p, rt, k, c, r = sp.symbols("N p rt k c r", positive=True, integer=True)
@@ -31,12 +31,20 @@ N, p, rt, k, c, r = sp.symbols("N p rt k c r", positive=True, integer=True)
 
 def _syms():
     d = dict(
-        L=MatrixSymbol("L", p, N), S1=MatrixSymbol("S1", N, p), S2=MatrixSymbol("S2", N, N),
-        L1=MatrixSymbol("L1", rt, N), L2=MatrixSymbol("L2", p - rt, N),
-        S11=MatrixSymbol("S11", N, rt), S12=MatrixSymbol("S12", N, p - rt),
-        Au=MatrixSymbol("Au", N, N), C=MatrixSymbol("C", r, N), G=MatrixSymbol("G", rt, r),
-        Sig=MatrixSymbol("Sigma", k, N + c), Sigp=MatrixSymbol("Sigma+", N + c, k),
-        Psi2=MatrixSymbol("Psi2", p - rt, N + c), Phi=MatrixSymbol("Phi", k, p - rt),
+        L=MatrixSymbol("L", p, N),
+        S1=MatrixSymbol("S1", N, p),
+        S2=MatrixSymbol("S2", N, N),
+        L1=MatrixSymbol("L1", rt, N),
+        L2=MatrixSymbol("L2", p - rt, N),
+        S11=MatrixSymbol("S11", N, rt),
+        S12=MatrixSymbol("S12", N, p - rt),
+        Au=MatrixSymbol("Au", N, N),
+        C=MatrixSymbol("C", r, N),
+        G=MatrixSymbol("G", rt, r),
+        Sig=MatrixSymbol("Sigma", k, N + c),
+        Sigp=MatrixSymbol("Sigma+", N + c, k),
+        Psi2=MatrixSymbol("Psi2", p - rt, N + c),
+        Phi=MatrixSymbol("Phi", k, p - rt),
         F0=MatrixSymbol("L2AuS12", p - rt, p - rt),
     )
     return d
@@ -143,6 +151,7 @@ def symbolic_N22_substitution():
 class Family:
     """One exact instance: rows ``R`` (list of block rows of Matrices, first block acts on x),
     ``top = [L2 X, *rest]``; ``L = [L1; L2]`` with ``L1 = G C``."""
+
     name: str
     L1: Matrix
     L2: Matrix
@@ -172,7 +181,7 @@ class Family:
 
     @cached_property
     def S12(self):
-        return self.S1[:, self.rt:]
+        return self.S1[:, self.rt :]
 
     @cached_property
     def S2(self):

@@ -4,6 +4,7 @@ Chapters 3 and 6 use ``eps = xi - P E x`` and ``e = zhat - z``; Chapters 4 and 5
 ``e = z - zhat = P x - w`` with ``P = L - E C``. The functions return zero tests of
 (derived right-hand side) - (printed right-hand side), with the substitutions as named rules.
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -45,9 +46,14 @@ y = MatrixSymbol("y", r, 1)
 def descriptor_eps_dot(delay: bool):
     """(3.7)/(6.7): eps_dot = xi_dot - P E xdot with (3.2a)/(6.3a) and (3.5a)/(6.2a)."""
     xi_dot = N * xi + J * C * x + H * u + Gam * sig + (Jd * C * xd if delay else ZeroMatrix(p, 1))
-    rules = [Rule.of("(3.5a)/(6.2a): E xdot = A x + Ad x(t-tau) + B u" if delay else "(6.2a): E xdot = A x + B u",
-                     E * xdot, A * x + B * u + (Ad * xd if delay else ZeroMatrix(n, 1))),
-             Rule.of("(3.6a)/(6.6a): xi = eps + P E x", xi, eps + P * E * x)]
+    rules = [
+        Rule.of(
+            "(3.5a)/(6.2a): E xdot = A x + Ad x(t-tau) + B u" if delay else "(6.2a): E xdot = A x + B u",
+            E * xdot,
+            A * x + B * u + (Ad * xd if delay else ZeroMatrix(n, 1)),
+        ),
+        Rule.of("(3.6a)/(6.6a): xi = eps + P E x", xi, eps + P * E * x),
+    ]
     printed = N * eps + (N * P * E + J * C - P * A) * x + (H - P * B) * u + Gam * sig
     if delay:
         printed = printed + (Jd * C - P * Ad) * xd
@@ -64,8 +70,7 @@ def sliding_surface(printed_sign: int, e_is_zhat_minus_z: bool):
     """K e with K = [I 0] (so K L = L1) and L1 = G C, y = C x; compare with printed_sign*(G y - K zhat)."""
     z = L * x
     Ke = K * (zhat - z) if e_is_zhat_minus_z else K * (z - zhat)
-    rules = [Rule.of("K L = L1 (K = [I 0])", K * L, L1), Rule.of("L1 = G C", L1, G * C),
-             Rule.of("y = C x", C * x, y)]
+    rules = [Rule.of("K L = L1 (K = [I 0])", K * L, L1), Rule.of("L1 = G C", L1, G * C), Rule.of("y = C x", C * x, y)]
     return zero_test(Ke - printed_sign * (G * y - K * zhat), rules)
 
 
@@ -77,9 +82,11 @@ def sign_typo_residual():
 def sliding_partition(delay: bool, gamma_sign: int = 1):
     """(3.21)/(6.20): under (3.16)-(3.19) eps = e and e_dot = N e + Gamma sgn(e_y); row blocks with
     Gamma = [Gamma1; 0] give e_y' = N11 e_y + N12 e_1 + Gamma1 sgn, e_1' = N21 e_y + N22 e_1."""
-    rules = [Rule.of("(3.16)/(6.16): N P E = P A - J C", N * P * E, P * A - J * C),
-             Rule.of("(3.18)/(6.17): H = P B", H, P * B),
-             Rule.of("(3.19)/(6.18) with (3.8): eps = e", eps, e)]
+    rules = [
+        Rule.of("(3.16)/(6.16): N P E = P A - J C", N * P * E, P * A - J * C),
+        Rule.of("(3.18)/(6.17): H = P B", H, P * B),
+        Rule.of("(3.19)/(6.18) with (3.8): eps = e", eps, e),
+    ]
     if delay:
         rules.insert(1, Rule.of("(3.17): Jd C = P Ad", Jd * C, P * Ad))
     eps_dot = N * eps + (N * P * E + J * C - P * A) * x + (H - P * B) * u + gamma_sign * Gam * sig
@@ -104,7 +111,7 @@ def reaching_time_identity():
     and the reaching time t_s <= ||e_y(0)|| / eta (checked for a 3-vector of functions of t)."""
     t = sp.Symbol("t", real=True)
     ev = [sp.Function(f"e{i}", real=True)(t) for i in range(3)]
-    V = sp.sqrt(sum(v ** 2 for v in ev))
+    V = sp.sqrt(sum(v**2 for v in ev))
     lhs = sp.diff(V, t)
     rhs = sum(v * sp.diff(v, t) for v in ev) / V
     return sp.simplify(lhs - rhs) == 0

@@ -3,9 +3,10 @@
 D = I; P = L - E C, K = J - N E; Abar = A(I - L^+L), Cbar = C(I - L^+L), Sigma = [C Abar; Cbar].
 Lemma 1 is the common skeleton of ``_reductions`` with L2 = L (no L1) and R = [C A; C].
 """
+
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 from sympy import Identity, Matrix, MatrixSymbol, zeros
@@ -32,13 +33,22 @@ def family(seed, n_, p_, r_):
         L_ = rand_mat(R, r_, n_)
         if Matrix.vstack(C_, L_).rank() == p_ + r_:
             break
-    return Family(f"seed {seed}, (n,p,r)=({n_},{p_},{r_})", zeros(0, n_), L_, [[C_ * A_], [C_]], [L_ * A_], dict(A=A_, C=C_))
+    return Family(
+        f"seed {seed}, (n,p,r)=({n_},{p_},{r_})", zeros(0, n_), L_, [[C_ * A_], [C_]], [L_ * A_], dict(A=A_, C=C_)
+    )
 
 
-@lru_cache(maxsize=None)
+@cache
 def instances():
-    return (family(0, 3, 1, 1), family(1, 3, 1, 1), family(0, 4, 2, 1), family(1, 4, 2, 1), family(0, 4, 1, 2),
-            family(2, 3, 1, 1), family(3, 4, 1, 1))
+    return (
+        family(0, 3, 1, 1),
+        family(1, 3, 1, 1),
+        family(0, 4, 2, 1),
+        family(1, 4, 2, 1),
+        family(0, 4, 1, 2),
+        family(2, 3, 1, 1),
+        family(3, 4, 1, 1),
+    )
 
 
 def eq_2_32_to_2_35():
@@ -55,14 +65,23 @@ def eq_2_32_to_2_35():
     printed = shape_errors(C - (Identity(n) - Lp * L))
     o.require(printed, "printed Cbar = C - (I - L+L) non-conformable")
     return make_step(
-        id="ch2.darouach_2_32_2_35", chapter=CH, labels="(2.32)-(2.35), (2.41)",
-        title="N = P A L+ - K C L+ and P Abar = K Cbar", expected="verified after correction", outcome=o,
-        detail=("With P = L - E C, J = K + N E: (P A - N P - J C) L+ = P A L+ - K C L+ - N and (P A - N P - J C)(I - L+L) "
-                "= P Abar - K Cbar (zero tests, L L+ = I); [L+, I - L+L] has the right inverse [L; I - L+L], so (2.32) "
-                "<=> (2.34) & (2.35). Shape check of the definitions printed under (2.41): " + "; ".join(printed) + "."),
-        correction=("(2.33): the post-multiplier is [L+, I - L+L]; under (2.41): Abar = A(I - L+L), Cbar = C(I - L+L) "
-                    "(printed A - (I - L+L), C - (I - L+L), the latter not conformable)."),
-        counterexample="p=1, n=2: C is 1 x 2 and I - L+L is 2 x 2, so C - (I - L+L) is undefined.")
+        id="ch2.darouach_2_32_2_35",
+        chapter=CH,
+        labels="(2.32)-(2.35), (2.41)",
+        title="N = P A L+ - K C L+ and P Abar = K Cbar",
+        expected="verified after correction",
+        outcome=o,
+        detail=(
+            "With P = L - E C, J = K + N E: (P A - N P - J C) L+ = P A L+ - K C L+ - N and (P A - N P - J C)(I - L+L) "
+            "= P Abar - K Cbar (zero tests, L L+ = I); [L+, I - L+L] has the right inverse [L; I - L+L], so (2.32) "
+            "<=> (2.34) & (2.35). Shape check of the definitions printed under (2.41): " + "; ".join(printed) + "."
+        ),
+        correction=(
+            "(2.33): the post-multiplier is [L+, I - L+L]; under (2.41): Abar = A(I - L+L), Cbar = C(I - L+L) "
+            "(printed A - (I - L+L), C - (I - L+L), the latter not conformable)."
+        ),
+        counterexample="p=1, n=2: C is 1 x 2 and I - L+L is 2 x 2, so C - (I - L+L) is undefined.",
+    )
 
 
 def eq_2_36_to_2_43():
@@ -82,11 +101,18 @@ def eq_2_36_to_2_43():
     o.require({F.detectable[0] for F in instances() if F.condition1} == {True, False}, "both outcomes of (2.37)")
     summary = "; ".join(f"[{F.name}] (2.36)={F.condition1} det={F.detectable[0]}" for F in instances())
     return make_step(
-        id="ch2.darouach_lemma1", chapter=CH, labels="Lemma 1, (2.36)-(2.43)",
-        title="(2.36) <=> solvability, (2.37) <=> (F, G) detectable", expected="verified as printed", outcome=o,
-        detail=("Same skeleton as Chs. 3, 4, 6 with L2 = L, R = [C A; C]: F of (2.38) and G of (2.39) are N'22, N''22; "
-                "zero tests for (2.41) (Penrose and (2.36)) and N = F - Z G; exact ranks and rank functions over Q(s) on "
-                f"instances: {summary}. (2.42) J = K + N E and (2.43) H = (L - E C) B restate K = J - N E and (2.14b)."))
+        id="ch2.darouach_lemma1",
+        chapter=CH,
+        labels="Lemma 1, (2.36)-(2.43)",
+        title="(2.36) <=> solvability, (2.37) <=> (F, G) detectable",
+        expected="verified as printed",
+        outcome=o,
+        detail=(
+            "Same skeleton as Chs. 3, 4, 6 with L2 = L, R = [C A; C]: F of (2.38) and G of (2.39) are N'22, N''22; "
+            "zero tests for (2.41) (Penrose and (2.36)) and N = F - Z G; exact ranks and rank functions over Q(s) on "
+            f"instances: {summary}. (2.42) J = K + N E and (2.43) H = (L - E C) B restate K = J - N E and (2.14b)."
+        ),
+    )
 
 
 def steps():

@@ -1,4 +1,5 @@
 """Chapter 2, Section 2.2.2: the functional observer derivation (2.15)-(2.31) (Theorem 2, (2.14a-c))."""
+
 from __future__ import annotations
 
 import sympy as sp
@@ -29,14 +30,23 @@ def eq_2_15_to_2_22():
     t = sp.Symbol("t")
     Nx = Matrix([[-1, 1], [0, -2]])
     X = (Nx * t).exp()
-    o.require(sp.simplify(X.diff(t) - Nx * X) == sp.zeros(2, 2) and X.subs(t, 0) == sp.eye(2), "e^{Nt} e(0) solves e' = N e")
+    o.require(
+        sp.simplify(X.diff(t) - Nx * X) == sp.zeros(2, 2) and X.subs(t, 0) == sp.eye(2), "e^{Nt} e(0) solves e' = N e"
+    )
     return make_step(
-        id="ch2.error_dynamics", chapter=CH, labels="(2.15)-(2.22)", title="e = w - P x satisfies e' = N e",
-        expected="verified after correction", outcome=o,
-        detail=("Zero test: (N w + J C x + H u) - P(A x + B u) - N(w - P x) reduces to 0 with (2.14a), (2.14b); exact "
-                "check that e^{Nt} e(0) solves e' = N e (Matrix.exp on N = [[-1,1],[0,-2]])."),
+        id="ch2.error_dynamics",
+        chapter=CH,
+        labels="(2.15)-(2.22)",
+        title="e = w - P x satisfies e' = N e",
+        expected="verified after correction",
+        outcome=o,
+        detail=(
+            "Zero test: (N w + J C x + H u) - P(A x + B u) - N(w - P x) reduces to 0 with (2.14a), (2.14b); exact "
+            "check that e^{Nt} e(0) solves e' = N e (Matrix.exp on N = [[-1,1],[0,-2]])."
+        ),
         correction="(2.21): e(t) = e^{Nt} e(0) (the printed e^{Nt} is a q x q matrix, not the vector e(t)).",
-        counterexample="q=2: e^{Nt} is 2 x 2 while e(t) is 2 x 1.")
+        counterexample="q=2: e^{Nt} is 2 x 2 while e(t) is 2 x 1.",
+    )
 
 
 def eq_2_23_to_2_25():
@@ -44,9 +54,14 @@ def eq_2_23_to_2_25():
     o = Outcome()
     o.zero(zero_test(D * w + E * C * x - L * x - D * (w - P * x), [R14c]), "(2.24)-(2.25)")
     return make_step(
-        id="ch2.functional_error", chapter=CH, labels="(2.23)-(2.25)", title="e_z = D(w - P x)",
-        expected="verified as printed", outcome=o,
-        detail="Zero test: D w + E C x - L x - D(w - P x) reduces to 0 with (2.14c).")
+        id="ch2.functional_error",
+        chapter=CH,
+        labels="(2.23)-(2.25)",
+        title="e_z = D(w - P x)",
+        expected="verified as printed",
+        outcome=o,
+        detail="Zero test: D w + E C x - L x - D(w - P x) reduces to 0 with (2.14c).",
+    )
 
 
 def eq_2_26_to_2_31():
@@ -59,13 +74,20 @@ def eq_2_26_to_2_31():
     wx, xx = Matrix([[1]]), Matrix([[0]])
     o.require(Ax * xx + Bx * (Dx * wx + Ex * Cx * xx) != Ax * xx - Bx * (Dx * wx + Ex * Cx * xx), "counterexample")
     return make_step(
-        id="ch2.closed_loop", chapter=CH, labels="(2.26)-(2.31)", title="closed loop with u = D w + E y",
-        expected="verified after correction", outcome=o,
-        detail=("With u = zhat = D w + E y: A x + B(D w + E C x) - [(A + B L) x + B D (w - P x)] reduces to 0 with (2.14c) "
-                "(zero test), which with e' = N e is the composite system (2.31); the printed middle of (2.26), "
-                "A x - B(D w + E y), differs from A x + B u by -2 B u."),
+        id="ch2.closed_loop",
+        chapter=CH,
+        labels="(2.26)-(2.31)",
+        title="closed loop with u = D w + E y",
+        expected="verified after correction",
+        outcome=o,
+        detail=(
+            "With u = zhat = D w + E y: A x + B(D w + E C x) - [(A + B L) x + B D (w - P x)] reduces to 0 with (2.14c) "
+            "(zero test), which with e' = N e is the composite system (2.31); the printed middle of (2.26), "
+            "A x - B(D w + E y), differs from A x + B u by -2 B u."
+        ),
         correction="(2.26): x' = A x + B u = A x + B(D w(t) + E y(t)) (sign).",
-        counterexample="n=m=q=r=p=1: A=0, B=1, D=1, E=0, C=1, w=1, x=0: A x + B u = 1 but A x - B(D w + E y) = -1.")
+        counterexample="n=m=q=r=p=1: A=0, B=1, D=1, E=0, C=1, w=1, x=0: A x + B u = 1 but A x - B(D w + E y) = -1.",
+    )
 
 
 def steps():

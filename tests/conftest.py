@@ -4,14 +4,13 @@ import os
 # and single-threaded BLAS makes results independent of the thread count
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
-import sys
-import tempfile
-from pathlib import Path
-
 # the claims cache (replication/claims_cache.py) of this test session: its own empty directory, so that
 # no test reads an entry of the user's cache or of another session (worker processes inherit it)
 import atexit  # noqa: E402
 import shutil  # noqa: E402
+import sys
+import tempfile
+from pathlib import Path
 
 os.environ["NIKRAZ_REPLICATION_CACHE"] = tempfile.mkdtemp(prefix="claims-cache-")
 atexit.register(shutil.rmtree, os.environ["NIKRAZ_REPLICATION_CACHE"], ignore_errors=True)

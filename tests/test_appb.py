@@ -13,13 +13,15 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from replication import claims, linalg
-from replication.claims import ERRATUM, REPRODUCED
 from replication import realisation as rl
+from replication.claims import ERRATUM, REPRODUCED
 from replication.examples import appb
 from replication.examples.appb import decompositions as dclaims
-from replication.examples.appb import draws, facts as appb_facts, minimality as mclaims, printed, substitution
-from replication.tolerances import SILENT_RTOL, STEER_RTOL
+from replication.examples.appb import draws, printed, substitution
+from replication.examples.appb import facts as appb_facts
+from replication.examples.appb import minimality as mclaims
 from replication.observers import luenberger
+from replication.tolerances import SILENT_RTOL, STEER_RTOL
 
 EXPECTED = {
     "appb.observer_requires_minimality": ERRATUM, "appb.gloss": REPRODUCED, "appb.minimal_iff_co": REPRODUCED,

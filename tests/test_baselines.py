@@ -17,6 +17,7 @@ from replication.examples import _baseline_derivations as der
 from replication.examples import ch1_trajectories, ch2_baselines
 from replication.examples.ch2_baselines import random_plant
 from replication.observers import luenberger, reduced_order, utkin
+
 from strategies import same_spectrum, stable_poles
 
 DRAWN = collections.defaultdict(collections.Counter)

@@ -4,8 +4,8 @@ from __future__ import annotations
 import pytest
 
 from replication import claims
-from replication.pipeline import chapters_to_run
 from replication.examples import ch7_conclusions
+from replication.pipeline import chapters_to_run
 
 
 def _verdict(cid, verdict, kind=None):

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from replication import claims
-from replication.claims import ERRATUM, DIFFERS, NOT_CHECKABLE, REPRODUCED, PrintedClaim, Recomputed, decide
+from replication.claims import DIFFERS, ERRATUM, NOT_CHECKABLE, REPRODUCED, PrintedClaim, Recomputed, decide
 from replication.examples import CHAPTERS, ch3_neutral
 from replication.pipeline import ChapterRun
 

@@ -10,6 +10,7 @@ import shutil
 import pytest
 
 from replication import claims_cache, pipeline
+
 from test_cli import CLAIM_KEYS, run
 
 

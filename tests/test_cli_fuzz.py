@@ -30,6 +30,7 @@ from replication import campaign
 from replication.__main__ import main
 from replication.families import FAMILIES
 from replication.tolerances import POLE_RTOL, VERIFY_RTOL
+
 from strategies import cases
 
 ROOT = Path(__file__).resolve().parent.parent

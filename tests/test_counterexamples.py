@@ -15,7 +15,6 @@ import sympy as sp
 from replication import claims, direct
 from replication.claims.derivations import agreements
 
-
 #: the chapters that have counted false statements or data errors (the slow test checks that no other
 #: chapter has any); their verdicts are the session's (tests/conftest.py), shared with each chapter's tests
 CHECKED = ("ch3", "ch4", "ch5", "ch6", "appb", "appc")
@@ -173,7 +172,8 @@ def test_the_extra_row_of_6_24_is_rechecked(verdicts):
 def _ch6_corollary(printed):
     def check(w):
         """The printed corollary says no observer; the design exists and verifies itself."""
-        from replication.observers import descriptor, descriptor_corollaries as cor
+        from replication.observers import descriptor
+        from replication.observers import descriptor_corollaries as cor
 
         s = _descriptor(w)
         assert not all(x.holds for x in getattr(cor, printed)(s))

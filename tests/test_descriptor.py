@@ -11,6 +11,7 @@ from replication.examples import ch6_seventh_order as ch6
 from replication.observers import descriptor
 from replication.observers import descriptor_corollaries as cor
 from replication.systems import DescriptorSystem
+
 from strategies import descriptor_systems, same_spectrum, stable_poles
 
 

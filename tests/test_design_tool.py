@@ -366,8 +366,9 @@ def test_duplicated_and_combined_sensors_get_the_answer_of_the_independent_ones(
     """Planted systems (an observer by construction) and ones violating a condition, their C
     replaced by duplicated and combined sensors: the answer is the same, and an observer reads
     the user's y and satisfies Theorem 1 with the user's C (recomputed here from the JSON)."""
-    from test_cli_fuzz import system_json, theorem1_max_residual
     from replication import campaign
+
+    from test_cli_fuzz import system_json, theorem1_max_residual
 
     rng = np.random.default_rng([17, len(kind)])
     seen = {0: 0, 1: 0}

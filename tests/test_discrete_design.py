@@ -25,6 +25,7 @@ from replication.domain import Domain, sample_system
 from replication.errors import InvalidSystem, NotCertified, ObserverDoesNotExist
 from replication.families import darouach, descriptor, lipschitz, unknown_input
 from replication.observers import SPECS, core
+
 from strategies import int_matrices
 from test_cli import run, write
 

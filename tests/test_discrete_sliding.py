@@ -12,8 +12,16 @@ from replication.domain import CONTINUOUS, Domain, sample_system
 from replication.errors import InvalidSystem, ObserverDoesNotExist
 from replication.families import unknown_input
 from replication.observers import SPECS, discrete
-from replication.simulate.discrete_sliding import (ReachingLaw, ell1_gain, error_injection, quasi_sliding_band,
-                                                   reaching_steps, simulate_error, ultimate_bound)
+from replication.simulate.discrete_sliding import (
+    ReachingLaw,
+    ell1_gain,
+    error_injection,
+    quasi_sliding_band,
+    reaching_steps,
+    simulate_error,
+    ultimate_bound,
+)
+
 from strategies import int_matrices
 
 SLACK = 1e-12  # rounding of one step of the law on O(1) data

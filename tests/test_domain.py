@@ -15,6 +15,7 @@ from replication.domain import CONTINUOUS, Domain, bilinear_image, sample_system
 from replication.errors import InvalidSystem, NotCertified
 from replication.observers.lipschitz_discrete import SteinLMI, difference_bound, solve_stein_lmi, stein_condition
 from replication.observers.stabilisation import StabilisationContext
+
 from strategies import int_matrices
 
 DISCRETE = Domain(0.1)

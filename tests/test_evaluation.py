@@ -9,8 +9,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from replication import evaluation as ev
-from replication.families import FAMILIES
 from replication.errors import ObserverDoesNotExist
+from replication.families import FAMILIES
 from replication.observers import uio
 from replication.simulate.sampled_data import euler_divergence_step
 
@@ -80,8 +80,8 @@ def test_baseline_poles_are_no_slower_than_the_smfo_and_keep_fixed_modes():
 
 
 def test_without_sliding_is_the_same_algebra_with_r_tilde_zero():
-    from replication.observers import SPECS, core
     from replication.examples import ch3_neutral
+    from replication.observers import SPECS, core
 
     s = ch3_neutral.system()
     d = core.design(ev.without_sliding(SPECS["neutral"]), s, poles=[-4.0, -6.0])

@@ -14,6 +14,7 @@ control = pytest.importorskip("control")
 from replication import InvalidSystem, interop  # noqa: E402
 from replication.examples.ch2_baselines import random_plant  # noqa: E402
 from replication.observers import luenberger  # noqa: E402
+
 from strategies import same_spectrum, stable_poles  # noqa: E402
 
 DRAWN = collections.Counter()

@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 
 from replication import campaign
 from replication.families import FAMILIES
+
 from strategies import DrawSource, cases
 from test_cli_fuzz import run_file, system_json
 

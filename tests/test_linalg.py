@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from replication import linalg
 from replication.errors import InvalidSystem
 from replication.tolerances import RANK_RTOL
+
 from strategies import int_matrices, same_spectrum, stable_poles
 
 

@@ -9,6 +9,7 @@ from replication.errors import InvalidSystem, ObserverDoesNotExist
 from replication.examples import ch3_neutral
 from replication.observers import neutral
 from replication.systems import NeutralSystem
+
 from strategies import neutral_systems, same_spectrum, stable_poles
 
 

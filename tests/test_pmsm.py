@@ -5,8 +5,17 @@ import numpy as np
 import pytest
 
 from replication.simulate import pmsm
-from replication.simulate.pmsm import (NOMINAL, PRINTED_OBSERVER, TABLE_4_3, T_BASE_S, DriveModel, DriveSetup,
-                                       controller_gains, linear_model, observer_residuals)
+from replication.simulate.pmsm import (
+    NOMINAL,
+    PRINTED_OBSERVER,
+    T_BASE_S,
+    TABLE_4_3,
+    DriveModel,
+    DriveSetup,
+    controller_gains,
+    linear_model,
+    observer_residuals,
+)
 from replication.tolerances import SLIDING_ZERO
 
 #: Printed 4-decimal entries: half a unit of the last digit.

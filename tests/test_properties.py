@@ -29,6 +29,7 @@ from replication.observers import SPECS, core
 from replication.observers.backends import FloatOps
 from replication.systems import DescriptorSystem, NeutralSystem, UnknownInputSystem
 from replication.tolerances import EPS, POLE_RTOL
+
 from strategies import cases, requested_poles, same_spectrum
 
 KINDS = campaign.KINDS

@@ -24,6 +24,7 @@ from replication.observers.partition import partition_L
 from replication.simulate.sliding import simulate_sliding
 from replication.systems import LinearSystem, LipschitzSystem
 from replication.tolerances import BOUND_SLACK, SLIDING_ZERO
+
 from strategies import DrawSource, cases, requested_poles, same_spectrum
 from test_properties import defective
 

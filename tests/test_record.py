@@ -8,6 +8,7 @@ from replication.examples import ch6_seventh_order as ch6
 from replication.observers import darouach, descriptor, lipschitz, neutral, unknown_input
 from replication.observers.record import THESIS_NAMES, ObserverDesign
 from replication.systems import LinearSystem, LipschitzSystem, NeutralSystem, UnknownInputSystem
+
 from test_verify import NEUTRAL, ROBOT, UI
 
 

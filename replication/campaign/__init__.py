@@ -37,20 +37,62 @@ basis, poles), :mod:`.oracles` (the independent decisions and design checks), :m
 :mod:`.tally` (counts and counterexamples), :mod:`.runner` (tasks, merge, run, the command line).
 
 """
+
 from __future__ import annotations
 
 from ..families import CONSTRUCTIONS, FAMILIES, Case
 from .draw import ENTRY, KINDS, Reject, RngSource, change_basis, draw_case, draw_poles
 from .evaluate import DECIDED, EXPECTED, deciding_decisions, evaluate_case
-from .oracles import (DEFECTIVE_RTOL, ORACLE_AXIS_RTOL, PBH_RTOL, independent_detectability, lyapunov_decreases,
-                      multiset_contains, pbh_detectable, thesis_form)
+from .oracles import (
+    DEFECTIVE_RTOL,
+    ORACLE_AXIS_RTOL,
+    PBH_RTOL,
+    independent_detectability,
+    lyapunov_decreases,
+    multiset_contains,
+    pbh_detectable,
+    thesis_form,
+)
 from .runner import CHUNK, COUNT, COUNT_SPECIAL, SEED, main, merge, run, run_task, tasks
 from .special import draw_identity_functional, draw_unknown_input_form, evaluate_corollary, evaluate_identity_functional
 from .tally import Tally, system_data
 
-__all__ = ["RngSource", "Reject", "Case", "Tally", "KINDS", "CONSTRUCTIONS", "FAMILIES", "ENTRY", "SEED", "COUNT",
-           "COUNT_SPECIAL", "CHUNK", "DECIDED", "EXPECTED", "DEFECTIVE_RTOL", "ORACLE_AXIS_RTOL", "PBH_RTOL",
-           "draw_case", "draw_poles", "change_basis", "draw_identity_functional", "draw_unknown_input_form",
-           "independent_detectability", "thesis_form", "pbh_detectable", "deciding_decisions", "system_data",
-           "evaluate_case", "evaluate_identity_functional", "evaluate_corollary", "multiset_contains",
-           "lyapunov_decreases", "tasks", "run_task", "merge", "run", "main"]
+__all__ = [
+    "RngSource",
+    "Reject",
+    "Case",
+    "Tally",
+    "KINDS",
+    "CONSTRUCTIONS",
+    "FAMILIES",
+    "ENTRY",
+    "SEED",
+    "COUNT",
+    "COUNT_SPECIAL",
+    "CHUNK",
+    "DECIDED",
+    "EXPECTED",
+    "DEFECTIVE_RTOL",
+    "ORACLE_AXIS_RTOL",
+    "PBH_RTOL",
+    "draw_case",
+    "draw_poles",
+    "change_basis",
+    "draw_identity_functional",
+    "draw_unknown_input_form",
+    "independent_detectability",
+    "thesis_form",
+    "pbh_detectable",
+    "deciding_decisions",
+    "system_data",
+    "evaluate_case",
+    "evaluate_identity_functional",
+    "evaluate_corollary",
+    "multiset_contains",
+    "lyapunov_decreases",
+    "tasks",
+    "run_task",
+    "merge",
+    "run",
+    "main",
+]

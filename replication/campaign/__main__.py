@@ -1,4 +1,5 @@
 """``python -m replication.campaign``: :func:`replication.campaign.runner.main`."""
+
 import sys
 
 from .runner import main

@@ -1,6 +1,7 @@
 """Drawing a case of the campaign: a KIND's construction (through its family), possibly in other
 bases, from a *source* (:class:`RngSource` here, hypothesis primitives in the tests).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -122,10 +123,23 @@ def change_basis(src, case: Case) -> Case:
         new = planted.transformed(s, T=T, T_inv=Ti, W=W, V=V, S=S)
     except InvalidSystem:
         src.reject()
-    names = tuple(nm for nm, M in (("state", T), ("output", W), ("input", V), ("equations", S))
-                  if M is not None and not np.array_equal(M, np.eye(M.shape[0])))
-    return Case(case.kind, case.family, new, case.r_tilde, case.expect, case.planted_N22, case.redundant, names,
-                case.system, {**case.extra})
+    names = tuple(
+        nm
+        for nm, M in (("state", T), ("output", W), ("input", V), ("equations", S))
+        if M is not None and not np.array_equal(M, np.eye(M.shape[0]))
+    )
+    return Case(
+        case.kind,
+        case.family,
+        new,
+        case.r_tilde,
+        case.expect,
+        case.planted_N22,
+        case.redundant,
+        names,
+        case.system,
+        {**case.extra},
+    )
 
 
 def draw_poles(src, count: int) -> list[complex]:

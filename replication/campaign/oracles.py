@@ -2,6 +2,7 @@
 (:func:`independent_detectability`), PBH tests written here, and the checks of a returned design
 (:func:`multiset_contains`, :func:`lyapunov_decreases`).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -9,8 +10,16 @@ import numpy as np
 from .. import direct
 from ..tolerances import DIRECT_RTOL
 
-__all__ = ["DEFECTIVE_RTOL", "ORACLE_AXIS_RTOL", "PBH_RTOL", "independent_detectability", "thesis_form",
-           "multiset_contains", "lyapunov_decreases", "pbh_detectable"]
+__all__ = [
+    "DEFECTIVE_RTOL",
+    "ORACLE_AXIS_RTOL",
+    "PBH_RTOL",
+    "independent_detectability",
+    "thesis_form",
+    "multiset_contains",
+    "lyapunov_decreases",
+    "pbh_detectable",
+]
 
 
 #: fixed modes are compared to this relative accuracy: an eigenvalue of a Jordan block of size m
@@ -161,7 +170,7 @@ def lyapunov_decreases(d, s) -> bool:
     R, beta = np.asarray(cert["R"]), cert["beta1"] + cert["beta2"]
     Nb = d.Q @ d.matrices["N"] @ d.Q.T
     N22, Pq = Nb[rt:, rt:], (d.Q @ d.matrices["P"])[rt:]
-    Th = R @ N22 + N22.T @ R + R @ Pq @ Pq.T @ R / beta + s.gamma ** 2 * beta * np.eye(N22.shape[0])
+    Th = R @ N22 + N22.T @ R + R @ Pq @ Pq.T @ R / beta + s.gamma**2 * beta * np.eye(N22.shape[0])
     return bool(np.max(np.linalg.eigvalsh((Th + Th.T) / 2)) < 0)
 
 

@@ -1,6 +1,7 @@
 """The campaign as independent seeded tasks (:func:`tasks`), each run anywhere (:func:`run_task`),
 merged as one serial run would count them (:func:`merge`), and the command line (:func:`main`).
 """
+
 from __future__ import annotations
 
 import json
@@ -71,7 +72,7 @@ def tasks(count: int = COUNT, count_special: int = COUNT_SPECIAL, chunk: int = C
     for with_D in (False, True):
         add("identity", with_D, None, count_special)
     for case_no in (1, 2, 3):
-        for deficient in ((False, True) if case_no < 3 else (False,)):
+        for deficient in (False, True) if case_no < 3 else (False,):
             add("corollary", case_no, deficient, count_special // 2)
     return out
 
@@ -113,7 +114,7 @@ def run_task(task: tuple) -> tuple[dict, dict]:
     return tally.claims, dist
 
 
-def merge(todo, parts) -> tuple["Tally", dict]:
+def merge(todo, parts) -> tuple[Tally, dict]:
     """The tasks' results combined as one serial run would have counted them: counts added, and
     of equally small counterexamples the first in task order kept (the serial rule).
 
@@ -129,12 +130,15 @@ def merge(todo, parts) -> tuple["Tally", dict]:
     (Tally, dict)
     """
     tally = Tally()
-    dists = {kind: {fam: {"drawn": 0, "rejected draws": 0} for fam in CONSTRUCTIONS
-                    if fam in FAMILIES[kind].constructions} for kind in KINDS}
+    dists = {
+        kind: {fam: {"drawn": 0, "rejected draws": 0} for fam in CONSTRUCTIONS if fam in FAMILIES[kind].constructions}
+        for kind in KINDS
+    }
     for task, (claims, dist) in zip(todo, parts):
         for cid, c in claims.items():
-            m = tally.claims.setdefault(cid, dict(id=cid, statement=c["statement"], tried=0, agreed=0, undecided=0,
-                                                  counterexample=None))
+            m = tally.claims.setdefault(
+                cid, dict(id=cid, statement=c["statement"], tried=0, agreed=0, undecided=0, counterexample=None)
+            )
             for k in ("tried", "agreed", "undecided"):
                 m[k] += c[k]
             cand, old = c["counterexample"], m["counterexample"]
@@ -173,9 +177,15 @@ def run(count: int = COUNT, count_special: int = COUNT_SPECIAL, executor=None, c
         futures = [executor.submit(run_task, t) for t in todo]
         parts = [f.result() for f in futures]
     tally, dists = merge(todo, parts)
-    return {"generated_by": "python -m replication.campaign", "seed": SEED, "count_per_family": count,
-            "count_per_special_case": count_special, "entries": f"integers in [-{ENTRY}, {ENTRY}]",
-            "claims": tally.as_list(), "drawn": dists}
+    return {
+        "generated_by": "python -m replication.campaign",
+        "seed": SEED,
+        "count_per_family": count,
+        "count_per_special_case": count_special,
+        "entries": f"integers in [-{ENTRY}, {ENTRY}]",
+        "claims": tally.as_list(),
+        "drawn": dists,
+    }
 
 
 def main(argv=None) -> int:
@@ -197,18 +207,28 @@ def main(argv=None) -> int:
     from ..outputs import write_text
     from ..parallel import executor
 
-    ap = argparse.ArgumentParser(prog="python -m replication.campaign", description=sys.modules[__package__].__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(
+        prog="python -m replication.campaign", description=sys.modules[__package__].__doc__.split("\n\n")[0]
+    )
     ap.add_argument("--out", default="CAMPAIGN.json", help="where to write the counts (default ./CAMPAIGN.json)")
     ap.add_argument("--count", type=int, default=COUNT, help=f"systems per KIND and family (default {COUNT})")
-    ap.add_argument("--count-special", type=int, default=COUNT_SPECIAL,
-                    help=f"systems per special case (default {COUNT_SPECIAL})")
+    ap.add_argument(
+        "--count-special", type=int, default=COUNT_SPECIAL, help=f"systems per special case (default {COUNT_SPECIAL})"
+    )
     where = ap.add_mutually_exclusive_group()
     where.add_argument("--jobs", type=int, default=1, help="worker processes on this machine (default 1)")
-    where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="run on the Dask distributed cluster whose scheduler is at ADDRESS (e.g. tcp://host:8786; "
-                       "pip install .[distributed])")
-    where.add_argument("--local-cluster", type=int, metavar="N",
-                       help="start a Dask LocalCluster of N single-threaded worker processes and run on it")
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on the Dask distributed cluster whose scheduler is at ADDRESS (e.g. tcp://host:8786; "
+        "pip install .[distributed])",
+    )
+    where.add_argument(
+        "--local-cluster",
+        type=int,
+        metavar="N",
+        help="start a Dask LocalCluster of N single-threaded worker processes and run on it",
+    )
     args = ap.parse_args(argv)
     try:
         with executor(jobs=args.jobs, scheduler=args.scheduler, local_cluster=args.local_cluster) as ex:
@@ -219,6 +239,8 @@ def main(argv=None) -> int:
     write_text(args.out, json.dumps(result, indent=1, sort_keys=True, allow_nan=False) + "\n")
     bad = [c for c in result["claims"] if c["tried"] != c["agreed"]]
     for c in result["claims"]:
-        print(f"{c['id']}: {c['agreed']}/{c['tried']} agree" + (f", {c['undecided']} undecided" if c["undecided"] else ""))
+        print(
+            f"{c['id']}: {c['agreed']}/{c['tried']} agree" + (f", {c['undecided']} undecided" if c["undecided"] else "")
+        )
     print(f"{len(result['claims'])} claims, {len(bad)} with disagreements; written to {args.out}", file=sys.stderr)
     return 0

@@ -1,6 +1,7 @@
 """The special cases: §4.3 with L = I_n (the matching condition (4.51), the observability
 condition (4.52), Utkin's observer) and Corollaries 1–3 of §6.3, drawn and checked against existence.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -43,7 +44,7 @@ def draw_identity_functional(src, with_D: bool):
     D = src.matrix(n, q)
     if q and r < n and src.integer(0, 2) == 0:  # an unknown input C does not see: the matching condition fails
         j = src.integer(0, n - r - 1)
-        D[:, 0] = np.concatenate([np.eye(n - r)[j], -C[:, :n - r][:, j]])  # C [e_j; -X e_j] = X e_j - X e_j = 0
+        D[:, 0] = np.concatenate([np.eye(n - r)[j], -C[:, : n - r][:, j]])  # C [e_j; -X e_j] = X e_j - X e_j = 0
     try:
         return UnknownInputSystem.from_matrices(src.matrix(n, n), src.matrix(n, src.integer(1, 2)), C, D, np.eye(n))
     except InvalidSystem:
@@ -124,18 +125,33 @@ def evaluate_identity_functional(s, tally: Tally) -> None:
     def rec(cid, statement, agree, used):
         tally.record("ch4 L = I: " + cid, statement, agree if rel and all(sc[u].reliable for u in used) else None, s)
 
-    rec("(4.45) iff (4.51)", "with L = L2 = I, Theorem 2 (4.45) is the matching condition (4.51)",
-        sc["(4.45) with L2 = I"].holds == sc["(4.51)"].holds, ["(4.45) with L2 = I", "(4.51)"])
-    rec("exists iff (4.45), (4.48) with L2 = I", "with L = I the sliding observer exists iff Theorems 2 and 3 hold "
-        "with L2 = I", exists == (sc["(4.45) with L2 = I"].holds and sc["(4.48) with L2 = I"].holds),
-        ["(4.45) with L2 = I", "(4.48) with L2 = I"])
+    rec(
+        "(4.45) iff (4.51)",
+        "with L = L2 = I, Theorem 2 (4.45) is the matching condition (4.51)",
+        sc["(4.45) with L2 = I"].holds == sc["(4.51)"].holds,
+        ["(4.45) with L2 = I", "(4.51)"],
+    )
+    rec(
+        "exists iff (4.45), (4.48) with L2 = I",
+        "with L = I the sliding observer exists iff Theorems 2 and 3 hold with L2 = I",
+        exists == (sc["(4.45) with L2 = I"].holds and sc["(4.48) with L2 = I"].holds),
+        ["(4.45) with L2 = I", "(4.48) with L2 = I"],
+    )
     if s.q == 0:
-        rec("D = 0: exists iff (C, A) detectable", "with L = I and D = 0 an observer exists iff (C, A) is detectable "
-            "(the Utkin observer's condition)", exists == pbh_detectable(s.A, s.C), [])
+        rec(
+            "D = 0: exists iff (C, A) detectable",
+            "with L = I and D = 0 an observer exists iff (C, A) is detectable (the Utkin observer's condition)",
+            exists == pbh_detectable(s.A, s.C),
+            [],
+        )
     elif sc["(4.51)"].holds and linalg.rank_decision(s.D).rank == s.q:
         for label in ("(4.52) as printed", "(4.52) with n + q"):
-            rec(f"(4.48) iff {label}", f"given (4.51) and rank D = q, Theorem 3 with L2 = I (4.48) is {label}",
-                sc["(4.48) with L2 = I"].holds == sc[label].holds, ["(4.48) with L2 = I", label])
+            rec(
+                f"(4.48) iff {label}",
+                f"given (4.51) and rank D = q, Theorem 3 with L2 = I (4.48) is {label}",
+                sc["(4.48) with L2 = I"].holds == sc[label].holds,
+                ["(4.48) with L2 = I", label],
+            )
 
 
 def evaluate_corollary(s, case_no: int, tally: Tally) -> None:
@@ -160,14 +176,26 @@ def evaluate_corollary(s, case_no: int, tally: Tally) -> None:
         tally.record("ch6 " + cid, statement, agree, s)
 
     if case_no == 1:
-        rec("Corollary 1 as printed", "Special Case 1 (L = I): (6.58) and (6.59) as printed hold iff an observer exists",
-            cor.corollary1_printed(s))
+        rec(
+            "Corollary 1 as printed",
+            "Special Case 1 (L = I): (6.58) and (6.59) as printed hold iff an observer exists",
+            cor.corollary1_printed(s),
+        )
     if case_no == 2:
-        rec("Corollary 1 (second) as printed", "Special Case 2 (rank [C; L] = n + q): (6.65) and (6.66) as printed hold "
-            "iff an observer exists", cor.corollary2_printed(s))
+        rec(
+            "Corollary 1 (second) as printed",
+            "Special Case 2 (rank [C; L] = n + q): (6.65) and (6.66) as printed hold iff an observer exists",
+            cor.corollary2_printed(s),
+        )
     if case_no < 3:
-        rec(f"Special Case {case_no} corrected", "Rank W = q and Rank [sE - A; C] = n + q on Re s >= 0 hold iff an "
-            "observer exists", cor.corrected_special_case_1_2(s))
+        rec(
+            f"Special Case {case_no} corrected",
+            "Rank W = q and Rank [sE - A; C] = n + q on Re s >= 0 hold iff an observer exists",
+            cor.corrected_special_case_1_2(s),
+        )
     else:
-        rec("Corollary 3 as printed", "Special Case 3 (rank W = q): (6.72) and its Condition 2 hold iff an observer "
-            "exists", cor.corollary3_printed(s))
+        rec(
+            "Corollary 3 as printed",
+            "Special Case 3 (rank W = q): (6.72) and its Condition 2 hold iff an observer exists",
+            cor.corollary3_printed(s),
+        )

@@ -1,5 +1,5 @@
-"""The campaign's counts per claim (:class:`Tally`) and a counterexample as JSON data (:func:`system_data`).
-"""
+"""The campaign's counts per claim (:class:`Tally`) and a counterexample as JSON data (:func:`system_data`)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -17,8 +17,9 @@ class Tally:
         self.claims: dict[str, dict] = {}
 
     def record(self, cid: str, statement: str, agreed: bool | None, system=None, detail: str = "") -> None:
-        c = self.claims.setdefault(cid, dict(id=cid, statement=statement, tried=0, agreed=0, undecided=0,
-                                             counterexample=None))
+        c = self.claims.setdefault(
+            cid, dict(id=cid, statement=statement, tried=0, agreed=0, undecided=0, counterexample=None)
+        )
         if agreed is None:
             c["undecided"] += 1
             return
@@ -46,9 +47,10 @@ def system_data(system) -> dict:
     -------
     dict
     """
+
     def num(x):
         x = float(x)
-        return int(x) if x == int(x) and abs(x) < 2 ** 53 else x
+        return int(x) if x == int(x) and abs(x) < 2**53 else x
 
     out = {name: [[num(v) for v in row] for row in np.atleast_2d(M)] for name, M in system.floats.items()}
     for key in family_of(system).spec.scalar_keys:  # γ of (5.19)

@@ -10,6 +10,7 @@ tolerances), :mod:`~replication.claims.verdicts` (the rules, stated in its docst
 :mod:`~replication.claims.derivations` (the derivation steps as claims).  This package
 reads the claims files and re-exports the public names of all of them.
 """
+
 from __future__ import annotations
 
 import functools
@@ -19,16 +20,65 @@ from pathlib import Path
 import numpy as np
 
 from .parsing import parse_matrix, parse_set
-from .records import (DESIGN_CHOICE, DIFFERS, DIFFERS_KINDS, ERRATUM, ERRATUM_KINDS, GIVEN_DATA, NOT_CHECKABLE,
-                      NOT_PRINTED, REPRODUCED, SEVERITY, STATEMENT_KINDS, UNCOUNTED, VERDICTS, ChoiceCheck,
-                      DiffersKind, ErratumKind, Outcome, PrintedClaim, ReadingOutcome, Recomputed, Uncounted, Verdict,
-                      category)
+from .records import (
+    DESIGN_CHOICE,
+    DIFFERS,
+    DIFFERS_KINDS,
+    ERRATUM,
+    ERRATUM_KINDS,
+    GIVEN_DATA,
+    NOT_CHECKABLE,
+    NOT_PRINTED,
+    REPRODUCED,
+    SEVERITY,
+    STATEMENT_KINDS,
+    UNCOUNTED,
+    VERDICTS,
+    ChoiceCheck,
+    DiffersKind,
+    ErratumKind,
+    Outcome,
+    PrintedClaim,
+    ReadingOutcome,
+    Recomputed,
+    Uncounted,
+    Verdict,
+    category,
+)
 from .verdicts import decide, derive
 
-__all__ = ["Outcome", "ErratumKind", "DiffersKind", "Uncounted", "REPRODUCED", "ERRATUM", "DIFFERS", "NOT_CHECKABLE",
-           "DESIGN_CHOICE", "GIVEN_DATA", "NOT_PRINTED", "VERDICTS", "ERRATUM_KINDS", "DIFFERS_KINDS", "SEVERITY",
-           "UNCOUNTED", "STATEMENT_KINDS", "PrintedClaim", "Recomputed", "ChoiceCheck", "ReadingOutcome", "Verdict",
-           "load", "printed_matrix", "parse_matrix", "parse_set", "decide", "evaluate", "derive", "category"]
+__all__ = [
+    "Outcome",
+    "ErratumKind",
+    "DiffersKind",
+    "Uncounted",
+    "REPRODUCED",
+    "ERRATUM",
+    "DIFFERS",
+    "NOT_CHECKABLE",
+    "DESIGN_CHOICE",
+    "GIVEN_DATA",
+    "NOT_PRINTED",
+    "VERDICTS",
+    "ERRATUM_KINDS",
+    "DIFFERS_KINDS",
+    "SEVERITY",
+    "UNCOUNTED",
+    "STATEMENT_KINDS",
+    "PrintedClaim",
+    "Recomputed",
+    "ChoiceCheck",
+    "ReadingOutcome",
+    "Verdict",
+    "load",
+    "printed_matrix",
+    "parse_matrix",
+    "parse_set",
+    "decide",
+    "evaluate",
+    "derive",
+    "category",
+]
 
 _DIR = Path(__file__).parent
 

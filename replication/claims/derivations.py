@@ -6,6 +6,7 @@ correction" → ERRATUM (the correction is shown); "fails" → ERRATUM (the coun
 shown); "not verified" → NOT CHECKABLE.  The kind of each erratum is recorded once in
 ``derivations.toml``.
 """
+
 from __future__ import annotations
 
 import re
@@ -68,13 +69,22 @@ def derivation_verdicts(steps) -> dict[str, list]:
         j = judged.get(st["id"], {})
         if st["status"] in ("verified after correction", "fails") and "erratum_kind" not in j:
             raise KeyError(f"derivations.toml: no erratum_kind for step {st['id']} ({st['status']})")
-        claim = PrintedClaim(claim_id(st["id"]), st["labels"], "holds", "derivation", st["title"],
-                             erratum_kind=j.get("erratum_kind"), headline=j.get("headline", False),
-                             short=j.get("short"))
+        claim = PrintedClaim(
+            claim_id(st["id"]),
+            st["labels"],
+            "holds",
+            "derivation",
+            st["title"],
+            erratum_kind=j.get("erratum_kind"),
+            headline=j.get("headline", False),
+            short=j.get("short"),
+        )
         rc = _recomputed(st)
         if "agrees_with" in j:  # the audit view: the symbolic step and the numerical claim that agrees with it
-            rc.checked_by = (f"sympy re-derivation of the step ({j['module']})",
-                             f"the numerical computation of {j['agrees_with']} (the same verdict, another route)")
+            rc.checked_by = (
+                f"sympy re-derivation of the step ({j['module']})",
+                f"the numerical computation of {j['agrees_with']} (the same verdict, another route)",
+            )
         out.setdefault(st["chapter"], []).append(decide(claim, rc))
     return out
 
@@ -94,8 +104,10 @@ def _with_claim_ids(st: dict, step_ids: set) -> dict:
     """The step with its mentions of other steps ("see ch6.cond2_equiv") written as the claim
     ids the report knows (``ch6.proof.cond2_equiv``)."""
     pattern = re.compile(r"\b(" + "|".join(re.escape(i) for i in sorted(step_ids, key=len, reverse=True)) + r")\b")
-    fix = {k: pattern.sub(lambda m: claim_id(m.group(1)), v) if isinstance(v, str) and k != "id" else v
-           for k, v in st.items()}
+    fix = {
+        k: pattern.sub(lambda m: claim_id(m.group(1)), v) if isinstance(v, str) and k != "id" else v
+        for k, v in st.items()
+    }
     return fix
 
 
@@ -106,10 +118,12 @@ def _recomputed(st: dict) -> Recomputed:
     # the verdict rule already states a correction ("Holds only after correction: ...", "Fails: ..."), so the
     # note carries the step's detail only when there is none (else the report would say it twice)
     note = None if status == "verified as printed" or correction else st["detail"]
-    evidence = " ".join(x for x in (st["detail"], st.get("counterexample") and f"Counterexample: {st['counterexample']}")
-                        if x)
-    return Recomputed(value, display=status, note=_first_sentence(note), evidence=evidence, correction=correction,
-                      counterexample=None)
+    evidence = " ".join(
+        x for x in (st["detail"], st.get("counterexample") and f"Counterexample: {st['counterexample']}") if x
+    )
+    return Recomputed(
+        value, display=status, note=_first_sentence(note), evidence=evidence, correction=correction, counterexample=None
+    )
 
 
 def _first_sentence(text: str | None) -> str | None:

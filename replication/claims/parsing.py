@@ -1,5 +1,6 @@
 """Reading a printed value: a matrix '[a b; c d]' or a set '{a, b}', each entry with half a unit
 of its last printed digit as its tolerance (the rule of :mod:`replication.claims.verdicts`)."""
+
 from __future__ import annotations
 
 import re

@@ -4,6 +4,7 @@ the enums they are typed by (:class:`Outcome`, :class:`ErratumKind`, :class:`Dif
 :class:`Uncounted`).  The rules that turn one into the other are in
 :mod:`replication.claims.verdicts`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -12,10 +13,31 @@ from enum import StrEnum
 from ..formatting import to_json
 from .readings import siblings
 
-__all__ = ["Outcome", "ErratumKind", "DiffersKind", "Uncounted", "REPRODUCED", "ERRATUM", "DIFFERS", "NOT_CHECKABLE",
-           "DESIGN_CHOICE", "GIVEN_DATA", "NOT_PRINTED", "VERDICTS", "ERRATUM_KINDS", "DIFFERS_KINDS", "SEVERITY",
-           "UNCOUNTED", "STATEMENT_KINDS", "PrintedClaim", "category", "ChoiceCheck", "Recomputed", "ReadingOutcome",
-           "Verdict"]
+__all__ = [
+    "Outcome",
+    "ErratumKind",
+    "DiffersKind",
+    "Uncounted",
+    "REPRODUCED",
+    "ERRATUM",
+    "DIFFERS",
+    "NOT_CHECKABLE",
+    "DESIGN_CHOICE",
+    "GIVEN_DATA",
+    "NOT_PRINTED",
+    "VERDICTS",
+    "ERRATUM_KINDS",
+    "DIFFERS_KINDS",
+    "SEVERITY",
+    "UNCOUNTED",
+    "STATEMENT_KINDS",
+    "PrintedClaim",
+    "category",
+    "ChoiceCheck",
+    "Recomputed",
+    "ReadingOutcome",
+    "Verdict",
+]
 
 
 class Outcome(StrEnum):
@@ -49,8 +71,13 @@ VERDICTS = tuple(Outcome)
 ERRATUM_KINDS = tuple(ErratumKind)
 DIFFERS_KINDS = tuple(DiffersKind)
 #: erratum kinds from the mildest to the most severe (what a derived summary inherits)
-SEVERITY = (ErratumKind.TYPO, ErratumKind.INCONSISTENCY, ErratumKind.PROOF_GAP, ErratumKind.DATA_ERROR,
-            ErratumKind.FALSE_STATEMENT)
+SEVERITY = (
+    ErratumKind.TYPO,
+    ErratumKind.INCONSISTENCY,
+    ErratumKind.PROOF_GAP,
+    ErratumKind.DATA_ERROR,
+    ErratumKind.FALSE_STATEMENT,
+)
 
 
 class Uncounted(StrEnum):
@@ -64,8 +91,17 @@ class Uncounted(StrEnum):
 DESIGN_CHOICE, GIVEN_DATA, NOT_PRINTED = Uncounted
 UNCOUNTED = tuple(Uncounted)
 #: claim kinds (how the printed text is read) → category (what kind of statement it is)
-_CATEGORY = {"matrix": "number", "set": "number", "number": "number", "holds": "number", "behaviour": "behaviour",
-             "theorem": "theorem", "derivation": "derivation", "choice": "choice", "data": "data"}
+_CATEGORY = {
+    "matrix": "number",
+    "set": "number",
+    "number": "number",
+    "holds": "number",
+    "behaviour": "behaviour",
+    "theorem": "theorem",
+    "derivation": "derivation",
+    "choice": "choice",
+    "data": "data",
+}
 #: the claim kinds that are statements: judged by their test's outcome (a bool), not by a value
 STATEMENT_KINDS = ("holds", "behaviour", "theorem", "derivation")
 #: printed texts that say a statement fails (they must declare ``printed_holds = false``)
@@ -130,8 +166,10 @@ class PrintedClaim:
         for rid in self.readings:
             missing = set(siblings(rid)) - set(self.readings)  # raises KeyError for an unknown reading
             if missing:
-                raise ValueError(f"claim {self.id}: reading {rid} without its siblings {sorted(missing)} (a claim is "
-                                 "judged under every reading of a question)")
+                raise ValueError(
+                    f"claim {self.id}: reading {rid} without its siblings {sorted(missing)} (a claim is "
+                    "judged under every reading of a question)"
+                )
 
     def _check_printed_holds(self) -> None:
         """``printed_holds`` belongs to statements, and a printed text that says "fails" declares it
@@ -139,11 +177,14 @@ class PrintedClaim:
         if not isinstance(self.printed_holds, bool):
             raise ValueError(f"claim {self.id}: printed_holds must be true or false")
         if not self.printed_holds and self.kind not in STATEMENT_KINDS:
-            raise ValueError(f"claim {self.id}: printed_holds = false is for a statement "
-                             f"({', '.join(STATEMENT_KINDS)}), not a {self.kind}")
+            raise ValueError(
+                f"claim {self.id}: printed_holds = false is for a statement "
+                f"({', '.join(STATEMENT_KINDS)}), not a {self.kind}"
+            )
         if self.printed_holds and self.printed.strip().lower() in _SAYS_FAILS and self.kind in STATEMENT_KINDS:
-            raise ValueError(f"claim {self.id}: printed {self.printed!r} says the statement fails: declare "
-                             "printed_holds = false")
+            raise ValueError(
+                f"claim {self.id}: printed {self.printed!r} says the statement fails: declare printed_holds = false"
+            )
 
 
 def category(kind: str) -> str:
@@ -194,9 +235,11 @@ class ChoiceCheck:
         if self.analytic:
             return f"{self.what}: the same for every choice ({self.how})"
         held = [lab for lab, v in self.outcomes if v]
-        return (f"{self.what}, {self.how}: holds for {len(held)} of {len(self.outcomes)} choices"
-                + (f" ({'; '.join(lab + (': holds' if v else ': fails') for lab, v in self.outcomes)})"
-                   if 0 < len(held) < len(self.outcomes) else ""))
+        return f"{self.what}, {self.how}: holds for {len(held)} of {len(self.outcomes)} choices" + (
+            f" ({'; '.join(lab + (': holds' if v else ': fails') for lab, v in self.outcomes)})"
+            if 0 < len(held) < len(self.outcomes)
+            else ""
+        )
 
 
 @dataclass
@@ -255,7 +298,7 @@ class Recomputed:
     inherited: str | None = None
 
     @classmethod
-    def by_reading(cls, results: dict) -> "Recomputed":
+    def by_reading(cls, results: dict) -> Recomputed:
         """A claim recomputed under each of its readings (reading id → Recomputed)."""
         deps = tuple(dict.fromkeys(d for rc in results.values() for d in rc.depends_on))
         return cls(None, under=dict(results), depends_on=deps)
@@ -273,9 +316,14 @@ class ReadingOutcome:
     checked_by: tuple[str, ...] = ()
 
     def as_dict(self) -> dict:
-        return {"reading": self.reading, "verdict": str(self.verdict),
-                "erratum_kind": None if self.erratum_kind is None else str(self.erratum_kind),
-                "recomputed": self.recomputed, "note": self.note, "checked_by": list(self.checked_by)}
+        return {
+            "reading": self.reading,
+            "verdict": str(self.verdict),
+            "erratum_kind": None if self.erratum_kind is None else str(self.erratum_kind),
+            "recomputed": self.recomputed,
+            "note": self.note,
+            "checked_by": list(self.checked_by),
+        }
 
 
 @dataclass(frozen=True)
@@ -334,9 +382,23 @@ class Verdict:
         under each reading), ``checked_by`` (the independent computations), ``choices`` (the
         choice set checked over), ``derived_from`` and ``counted``."""
         s = lambda x: None if x is None else str(x)  # noqa: E731  (plain strings, not enum names)
-        return {"id": self.id, "where": self.where, "printed": self.printed, "recomputed": self.recomputed,
-                "verdict": s(self.verdict), "note": self.note, "kind": self.kind, "erratum_kind": s(self.erratum_kind),
-                "differs_kind": s(self.differs_kind), "depends_on": list(self.depends_on),
-                "value": to_json(self.value), "correction": self.correction, "headline": self.headline,
-                "readings": [r.as_dict() for r in self.readings], "checked_by": list(self.checked_by),
-                "choices": self.choices, "derived_from": list(self.derived_from), "counted": self.counted}
+        return {
+            "id": self.id,
+            "where": self.where,
+            "printed": self.printed,
+            "recomputed": self.recomputed,
+            "verdict": s(self.verdict),
+            "note": self.note,
+            "kind": self.kind,
+            "erratum_kind": s(self.erratum_kind),
+            "differs_kind": s(self.differs_kind),
+            "depends_on": list(self.depends_on),
+            "value": to_json(self.value),
+            "correction": self.correction,
+            "headline": self.headline,
+            "readings": [r.as_dict() for r in self.readings],
+            "checked_by": list(self.checked_by),
+            "choices": self.choices,
+            "derived_from": list(self.derived_from),
+            "counted": self.counted,
+        }

@@ -45,6 +45,7 @@ never counted: ``choice`` (a value the thesis chooses freely, e.g. Z1 = 0), ``da
 data taken from elsewhere, e.g. a data sheet) and ``not printed`` values (what the thesis
 does not print, recomputed for the reader).
 """
+
 from __future__ import annotations
 
 from fractions import Fraction
@@ -55,9 +56,27 @@ from ..formatting import fmt_num, fmt_value
 from ..tolerances import CLAIM_RESIDUAL_TOL, PRINTED_SLACK
 from .parsing import parse_matrix, parse_set
 from .readings import reading
-from .records import (DESIGN_CHOICE, DIFFERS, ERRATUM, GIVEN_DATA, NOT_CHECKABLE, NOT_PRINTED, REPRODUCED, SEVERITY,
-                      STATEMENT_KINDS, VERDICTS, DiffersKind, ErratumKind, Outcome, PrintedClaim, ReadingOutcome,
-                      Recomputed, Uncounted, Verdict, category)
+from .records import (
+    DESIGN_CHOICE,
+    DIFFERS,
+    ERRATUM,
+    GIVEN_DATA,
+    NOT_CHECKABLE,
+    NOT_PRINTED,
+    REPRODUCED,
+    SEVERITY,
+    STATEMENT_KINDS,
+    VERDICTS,
+    DiffersKind,
+    ErratumKind,
+    Outcome,
+    PrintedClaim,
+    ReadingOutcome,
+    Recomputed,
+    Uncounted,
+    Verdict,
+    category,
+)
 
 __all__ = ["decide", "derive"]
 
@@ -106,12 +125,28 @@ def _decide_one(claim: PrintedClaim, rc: Recomputed) -> Verdict:
         differs_kind = DiffersKind(rc.inherited) if verdict == DIFFERS else differs_kind
     if verdict == ERRATUM and kind is None:
         raise ValueError(f"claim {claim.id}: verdict ERRATUM but its claims file gives no erratum_kind")
-    return Verdict(claim.id, claim.where, claim.printed, shown, verdict, note, claim.statement, rc.depends_on,
-                   category(claim.kind), erratum_kind=kind if verdict == ERRATUM else None, headline=claim.headline,
-                   evidence=rc.evidence, correction=rc.correction,
-                   value=rc.exact if rc.exact is not None else rc.value, differs_kind=differs_kind,
-                   checked_by=tuple(rc.checked_by), choices=rc.choices.summary() if rc.choices else None,
-                   derived_from=claim.derived_from, witness=rc.witness, short=claim.short)
+    return Verdict(
+        claim.id,
+        claim.where,
+        claim.printed,
+        shown,
+        verdict,
+        note,
+        claim.statement,
+        rc.depends_on,
+        category(claim.kind),
+        erratum_kind=kind if verdict == ERRATUM else None,
+        headline=claim.headline,
+        evidence=rc.evidence,
+        correction=rc.correction,
+        value=rc.exact if rc.exact is not None else rc.value,
+        differs_kind=differs_kind,
+        checked_by=tuple(rc.checked_by),
+        choices=rc.choices.summary() if rc.choices else None,
+        derived_from=claim.derived_from,
+        witness=rc.witness,
+        short=claim.short,
+    )
 
 
 def _choice_rule(verdict, why: str, rc: Recomputed) -> tuple[Outcome | Uncounted, str, DiffersKind | None]:
@@ -199,8 +234,10 @@ def _residual_erratum(rc: Recomputed) -> tuple[bool, str]:
     bad = {k: v for k, v in rc.residual_printed.items() if v > CLAIM_RESIDUAL_TOL}
     ok = all(v <= CLAIM_RESIDUAL_TOL for v in (rc.residual_recomputed or {}).values())
     if bad and ok and rc.residual_recomputed is not None:
-        parts = ", ".join(f"{k}: {fmt_num(v, 3)} (recomputed: {fmt_num(rc.residual_recomputed.get(k, 0.0), 3)})"
-                          for k, v in sorted(bad.items()))
+        parts = ", ".join(
+            f"{k}: {fmt_num(v, 3)} (recomputed: {fmt_num(rc.residual_recomputed.get(k, 0.0), 3)})"
+            for k, v in sorted(bad.items())
+        )
         return True, f"Printed value violates {parts}."
     return False, ""
 
@@ -210,20 +247,36 @@ def _decide_readings(claim: PrintedClaim, rc: Recomputed) -> Verdict:
     """Judge the claim under each declared reading and combine (module docstring)."""
     under = rc.under or {}
     if set(under) != set(claim.readings):
-        raise ValueError(f"claim {claim.id}: declares readings {list(claim.readings)}, recomputed under "
-                         f"{sorted(under)}")
+        raise ValueError(
+            f"claim {claim.id}: declares readings {list(claim.readings)}, recomputed under {sorted(under)}"
+        )
     each = {rid: _decide_one(claim, under[rid]) for rid in claim.readings}
-    outs = tuple(ReadingOutcome(rid, v.verdict, v.erratum_kind, v.recomputed, v.note, v.checked_by)
-                 for rid, v in each.items())
+    outs = tuple(
+        ReadingOutcome(rid, v.verdict, v.erratum_kind, v.recomputed, v.note, v.checked_by) for rid, v in each.items()
+    )
     verdict, kind, differs, note = _combine_readings(claim, each, outs)
     first, same = next(iter(each.values())), len({v.verdict for v in each.values()}) == 1
     shown = "; ".join(f"{reading(rid).label}: {v.recomputed}" for rid, v in each.items())
-    return Verdict(claim.id, claim.where, claim.printed, shown, verdict, note, claim.statement, rc.depends_on,
-                   category(claim.kind), erratum_kind=kind, headline=claim.headline,
-                   evidence=_readings_evidence(each), correction=first.correction if same else None,
-                   differs_kind=differs, readings=outs,
-                   checked_by=tuple(dict.fromkeys(c for v in each.values() for c in v.checked_by)),
-                   derived_from=claim.derived_from, short=claim.short)
+    return Verdict(
+        claim.id,
+        claim.where,
+        claim.printed,
+        shown,
+        verdict,
+        note,
+        claim.statement,
+        rc.depends_on,
+        category(claim.kind),
+        erratum_kind=kind,
+        headline=claim.headline,
+        evidence=_readings_evidence(each),
+        correction=first.correction if same else None,
+        differs_kind=differs,
+        readings=outs,
+        checked_by=tuple(dict.fromkeys(c for v in each.values() for c in v.checked_by)),
+        derived_from=claim.derived_from,
+        short=claim.short,
+    )
 
 
 def _combine_readings(claim: PrintedClaim, each: dict, outs: tuple) -> tuple:
@@ -248,10 +301,20 @@ def _readings_evidence(each: dict) -> str:
     parts = []
     for rid, v in each.items():
         r = reading(rid)
-        body = " ".join(x for x in (v.note, v.correction and f"Correction: {v.correction}", v.evidence,
-                                    v.checked_by and f"Checked by: {'; '.join(v.checked_by)}.") if x)
-        parts.append(f"Under the reading '{r.label}' ({rid}): {v.recomputed} → {_label(v.verdict, v.erratum_kind)}."
-                     + (f" {body}" if body else ""))
+        body = " ".join(
+            x
+            for x in (
+                v.note,
+                v.correction and f"Correction: {v.correction}",
+                v.evidence,
+                v.checked_by and f"Checked by: {'; '.join(v.checked_by)}.",
+            )
+            if x
+        )
+        parts.append(
+            f"Under the reading '{r.label}' ({rid}): {v.recomputed} → {_label(v.verdict, v.erratum_kind)}."
+            + (f" {body}" if body else "")
+        )
     return " ".join(parts)
 
 
@@ -287,7 +350,12 @@ def derive(claim: PrintedClaim, verdicts: dict[str, Verdict]) -> Recomputed:
     open_ = [v for v in src if v.verdict not in (REPRODUCED, ERRATUM)]
     worst = max(bad, key=lambda v: SEVERITY.index(v.erratum_kind), default=None)
     inherited = worst.erratum_kind if worst else next((v.differs_kind for v in open_ if v.differs_kind), None)
-    return Recomputed(all(v.verdict == REPRODUCED for v in src), display=f"derived from {shown}",
-                      counterexample=cex or None, inherited=None if inherited is None else str(inherited),
-                      note=None if bad or not open_ else
-                      f"Not shown: {', '.join(v.id for v in open_)} neither reproduced nor refuted.")
+    return Recomputed(
+        all(v.verdict == REPRODUCED for v in src),
+        display=f"derived from {shown}",
+        counterexample=cex or None,
+        inherited=None if inherited is None else str(inherited),
+        note=None
+        if bad or not open_
+        else f"Not shown: {', '.join(v.id for v in open_)} neither reproduced nor refuted.",
+    )

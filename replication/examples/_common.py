@@ -1,4 +1,5 @@
 """What every worked example returns: recomputed claims, assumptions, figures, findings."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -93,8 +94,11 @@ def cond_claim(c) -> Recomputed:
     ex = "" if c.exact_holds is None else f"; exact: {'holds' if c.exact_holds else 'fails'}"
     shown = f"{'holds' if c.holds else 'fails'} (rank {c.lhs_rank} vs {c.rhs_rank}{ex})"
     agree = c.exact_holds is None or c.exact_holds == c.holds
-    return Recomputed(bool(c.holds) and c.exact_holds is not False, display=shown,
-                      note=None if agree else "float and exact decisions disagree")
+    return Recomputed(
+        bool(c.holds) and c.exact_holds is not False,
+        display=shown,
+        note=None if agree else "float and exact decisions disagree",
+    )
 
 
 def error_simulation(design, e0, t_end: float, h: float):
@@ -158,23 +162,31 @@ def sliding_claims(ch: str, fig: str, design, sim, e0, t_end: float, assumption:
     after = sim.t > ts
     ey_after = float(np.max(np.abs(sim.s[after]))) if after.any() else float("nan")
     eta, bound = reaching_time_bound(design, sim)
-    events = (f"first arrival on e_y = 0 at {fmt_num(first)} s, sliding without interruption from {fmt_num(ts)} s"
-              if first != ts else f"e_y reaches 0 at {fmt_num(ts)} s (first arrival) and stays")
+    events = (
+        f"first arrival on e_y = 0 at {fmt_num(first)} s, sliding without interruption from {fmt_num(ts)} s"
+        if first != ts
+        else f"e_y reaches 0 at {fmt_num(ts)} s (first arrival) and stays"
+    )
     p, r = design.N.shape[0], design.G.shape[1]
     # Theorem 1 of Ch. 3 and 6 prints ||G y(0) - M ẑ(0)||; M is p × r, so M ẑ(0) does not conform
-    correction = (f"the bound ||G y(0) − M ẑ(0)||/η does not conform (M is {p}×{r}, ẑ has {p} entries); read as "
-                  "||e_y(0)||/η = ||K ẑ(0) − G y(0)||/η (K the surface selector), which holds")
+    correction = (
+        f"the bound ||G y(0) − M ẑ(0)||/η does not conform (M is {p}×{r}, ẑ has {p} entries); read as "
+        "||e_y(0)||/η = ||K ẑ(0) − G y(0)||/η (K the surface selector), which holds"
+    )
     return {
         f"{ch}.{fig}_finite_time": Recomputed(
             bool(np.isfinite(ts) and ts < t_end and ey_after <= SLIDING_ZERO),
             display=f"from e(0) = ({fmt_num(e0[0])}, {fmt_num(e0[1])}): {events}; max |e_y| after t_s = {ey_after:.1e}",
-            depends_on=(assumption,)),
+            depends_on=(assumption,),
+        ),
         f"{ch}.thm1_reaching_bound": Recomputed(
             bool(ts <= bound * (1 + BOUND_SLACK)),
             display=f"t_s = {fmt_num(ts)} s (onset of sustained sliding; {events}) ≤ ||e_y(0)||/η = {fmt_num(bound)} s "
-                    f"(η = {fmt_num(eta)}, from the reaching condition along the trajectory)",
-            depends_on=(assumption,), correction=correction if p != r else None,
-            note="The printed bound is dimensionally wrong; with ||e_y(0)|| it holds on the run."),
+            f"(η = {fmt_num(eta)}, from the reaching condition along the trajectory)",
+            depends_on=(assumption,),
+            correction=correction if p != r else None,
+            note="The printed bound is dimensionally wrong; with ||e_y(0)|| it holds on the run.",
+        ),
         f"{ch}.{fig}_convergence": _convergence_claim(design, sim, ts, ey_after, t_end, assumption),
     }
 
@@ -191,9 +203,12 @@ def _convergence_claim(design, sim, ts, ey_after, t_end, assumption) -> Recomput
     tt = sim.t[after]
     envelope = e1[0] * np.exp(alpha * (tt - tt[0])) * (1 + ENVELOPE_RTOL) + ENVELOPE_ATOL
     ok = bool(alpha < 0 and ey_after <= SLIDING_ZERO and np.all(e1 <= envelope))
-    return Recomputed(ok, display=f"||e({t_end:g} s)|| = {np.linalg.norm(sim.x[-1]):.1e}; on the surface ||e_1|| <= "
-                                  f"||e_1(t_s)|| exp({alpha:.4g} (t - t_s)), alpha = max Re eig(N22)",
-                      depends_on=(assumption,))
+    return Recomputed(
+        ok,
+        display=f"||e({t_end:g} s)|| = {np.linalg.norm(sim.x[-1]):.1e}; on the surface ||e_1|| <= "
+        f"||e_1(t_s)|| exp({alpha:.4g} (t - t_s)), alpha = max Re eig(N22)",
+        depends_on=(assumption,),
+    )
 
 
 def exact_agreement_finding(conds, where: str) -> str:
@@ -201,9 +216,15 @@ def exact_agreement_finding(conds, where: str) -> str:
     done = [c for c in conds if c.exact_holds is not None]
     bad = [c.label for c in done if c.exact_holds != c.holds]
     undecided = [c.label for c in conds if c.exact_holds is None]
-    text = (f"**Exact arithmetic.** The quantities of {where} were also computed over the rationals (sympy); "
-            f"{len(done)} condition(s) ({', '.join(c.label for c in done)}) were decided exactly: "
-            + ("all agree with the floating-point decision." if not bad else f"DISAGREEMENT with floating point for {', '.join(bad)}."))
+    text = (
+        f"**Exact arithmetic.** The quantities of {where} were also computed over the rationals (sympy); "
+        f"{len(done)} condition(s) ({', '.join(c.label for c in done)}) were decided exactly: "
+        + (
+            "all agree with the floating-point decision."
+            if not bad
+            else f"DISAGREEMENT with floating point for {', '.join(bad)}."
+        )
+    )
     if undecided:
         text += f" Decided in floating point only: {', '.join(undecided)}."
     return text
@@ -220,15 +241,22 @@ def p_rank_finding(design, label: str, family) -> str:
     generic = family.generic_rank("P")
     if d.rank == p:
         return f"**P has full row rank** ({label}): rank P = {d.rank} = p."
-    return (f"**P is not of full row rank** ({label}): rank P = {d.rank} < p = {p}, although Theorem 1 starts from "
-            f"'Let P be a full-row rank matrix'. Over the whole solution set of Theorem 1's equations (solved directly "
-            f"by vectorization) the generic rank of P is {generic}"
-            + (", so no solution satisfies the assumption: the thesis' own example violates it. " if generic < p else
-               ": other solutions satisfy it. ")
-            + "The proof of Theorem 1 never uses it, and the observer works (see the simulations).")
+    return (
+        f"**P is not of full row rank** ({label}): rank P = {d.rank} < p = {p}, although Theorem 1 starts from "
+        f"'Let P be a full-row rank matrix'. Over the whole solution set of Theorem 1's equations (solved directly "
+        f"by vectorization) the generic rank of P is {generic}"
+        + (
+            ", so no solution satisfies the assumption: the thesis' own example violates it. "
+            if generic < p
+            else ": other solutions satisfy it. "
+        )
+        + "The proof of Theorem 1 never uses it, and the observer works (see the simulations)."
+    )
 
 
-def free_choice_dependencies(family, r_tilde: int, B, z1: str, z2: str, tol: float = SAME_VALUE_TOL) -> dict[str, tuple]:
+def free_choice_dependencies(
+    family, r_tilde: int, B, z1: str, z2: str, tol: float = SAME_VALUE_TOL
+) -> dict[str, tuple]:
     """Which printed quantities are fixed by Theorem 1's equations, and which move with the
     free choices (rows 1..r̃ of the solution ↔ Z1, the others ↔ Z2)?
 
@@ -292,17 +320,25 @@ def n_block_claims(ch: str, des, ex, dep: dict) -> dict:
     unique = f"Unique: every solution of {law} has this value (computed over the whole solution set)."
     rt = des.r_tilde
     Nb, NX = des.N_blocks, ex["N"]
-    blocks = {"N11": (slice(0, rt), slice(0, rt)), "N12": (slice(0, rt), slice(rt, None)),
-              "N21": (slice(rt, None), slice(0, rt)), "N22": (slice(rt, None), slice(rt, None)),
-              "N": (slice(None), slice(None))}
-    out = {f"{ch}.{k}": matrix_claim(Nb[r, c], NX[r, c], depends_on=dep[k], note=None if dep[k] else unique)
-           for k, (r, c) in blocks.items()}
+    blocks = {
+        "N11": (slice(0, rt), slice(0, rt)),
+        "N12": (slice(0, rt), slice(rt, None)),
+        "N21": (slice(rt, None), slice(0, rt)),
+        "N22": (slice(rt, None), slice(rt, None)),
+        "N": (slice(None), slice(None)),
+    }
+    out = {
+        f"{ch}.{k}": matrix_claim(Nb[r, c], NX[r, c], depends_on=dep[k], note=None if dep[k] else unique)
+        for k, (r, c) in blocks.items()
+    }
     eigN = np.linalg.eigvals(Nb)
     n12_fixed_zero = not dep["N12"] and np.allclose(Nb[:rt, rt:], 0)
-    out[f"{ch}.eig_N"] = Recomputed(list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"]))
-                                    if n12_fixed_zero else dep["N"])
+    out[f"{ch}.eig_N"] = Recomputed(
+        list(eigN), depends_on=tuple(dict.fromkeys(dep["N11"] + dep["N22"])) if n12_fixed_zero else dep["N"]
+    )
     n22 = des.n22_eigenvalues
     out[f"{ch}.N_not_hurwitz"] = Recomputed(
         bool(np.all(n22.real < 0) and not np.all(eigN.real < 0)),
-        display=f"eig N22 = {{{', '.join(fmt_num(x.real) for x in n22)}}}, max Re eig(N) = {fmt_num(max(eigN.real))}")
+        display=f"eig N22 = {{{', '.join(fmt_num(x.real) for x in n22)}}}, max Re eig(N) = {fmt_num(max(eigN.real))}",
+    )
     return out, unique

@@ -9,6 +9,7 @@ equivalent or corrected forms.  :class:`TheoremConditions` looks them up by
 :func:`theorem_record` makes the three comparisons every chapter's campaign makes against
 the KIND's direct oracle (:meth:`replication.families.Family.direct`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -33,7 +34,7 @@ class TheoremConditions:
     conditions: tuple
 
     @classmethod
-    def of(cls, spec, system, **options) -> "TheoremConditions":
+    def of(cls, spec, system, **options) -> TheoremConditions:
         """:func:`replication.observers.core.conditions` of ``system``, keyed.
 
         Parameters
@@ -75,8 +76,10 @@ class TheoremConditions:
         theorem = self.spec.thesis_labels[role]
         found = [c for c in self.conditions if c.role is role and c.form is form and c.label != theorem]
         if len(found) != 1:
-            raise KeyError(f"{self.spec.kind}: {len(found)} {form.name.lower()} {role.name.lower()} conditions "
-                           "besides the theorem's")
+            raise KeyError(
+                f"{self.spec.kind}: {len(found)} {form.name.lower()} {role.name.lower()} conditions "
+                "besides the theorem's"
+            )
         return found[0]
 
 
@@ -104,4 +107,5 @@ def theorem_record(named: TheoremConditions, direct_solution, r_tilde: int) -> d
     return dict(
         solvability=solvable == named.deciding(S).holds and solvable == direct_solution.solvable,
         detectability=(named.printed(D).holds == named.deciding(D).holds) if solvable else None,
-        iff=None if hurwitz is None else (solvable and named.printed(D).holds) == hurwitz)
+        iff=None if hurwitz is None else (solvable and named.printed(D).holds) == hurwitz,
+    )

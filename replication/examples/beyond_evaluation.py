@@ -7,6 +7,7 @@ Every signal, size and perturbation below is a declared choice (the assumptions 
 and inputs its chapter's own simulations use, so the runs are the chapters' runs plus the
 disturbances of the evaluation.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -16,13 +17,17 @@ from ..simulate import pmsm
 from ..systems import UnknownInputSystem
 from .beyond_sampled import operating_point
 from .ch4_design import GAMMA1, POLE
-from .ch4_drive import EY0, E10, LOAD
+from .ch4_drive import E10, EY0, LOAD
 
 __all__ = ["CLASSES", "NOISE", "DISTURBANCE", "setups", "evaluate"]
 
 #: the four classes: KIND → (label, example)
-CLASSES = {"neutral": "§3.4 (neutral delay)", "unknown-input": "§4.4 PMSM (unknown input)",
-           "lipschitz": "Ch. 5 robot, z = (x2, x3, x4), g = 0.333 (Lipschitz)", "descriptor": "§6.4 (descriptor)"}
+CLASSES = {
+    "neutral": "§3.4 (neutral delay)",
+    "unknown-input": "§4.4 PMSM (unknown input)",
+    "lipschitz": "Ch. 5 robot, z = (x2, x3, x4), g = 0.333 (Lipschitz)",
+    "descriptor": "§6.4 (descriptor)",
+}
 #: measurement noise (standard deviation per output): 1 % of the outputs' initial size for §3.4,
 #: §6.4 and the robot (y(0) ≈ 1); 1e-3 pu on the PMSM's currents (23 mA: one step of a 12-bit
 #: converter on ±50 A)
@@ -73,28 +78,83 @@ def setups() -> dict:
 
     out = {}
     T, h = HORIZON["neutral"]
-    out["neutral"] = (ch3_neutral.system(), ev.Setup(
-        u=_sin(), disturbance=_step(DISTURBANCE, T / 4), x0=ch3_neutral.PHI, e0=ch3_neutral.E0, t_end=T, h=h,
-        window=T / 2, noise_std=NOISE["neutral"], noise_band=NOISE_BAND, seed=SEED, breaks=(T / 4,),
-        tau=ch3_neutral.TAU, sliding_gain=ch3_neutral.GAMMA1))
+    out["neutral"] = (
+        ch3_neutral.system(),
+        ev.Setup(
+            u=_sin(),
+            disturbance=_step(DISTURBANCE, T / 4),
+            x0=ch3_neutral.PHI,
+            e0=ch3_neutral.E0,
+            t_end=T,
+            h=h,
+            window=T / 2,
+            noise_std=NOISE["neutral"],
+            noise_band=NOISE_BAND,
+            seed=SEED,
+            breaks=(T / 4,),
+            tau=ch3_neutral.TAU,
+            sliding_gain=ch3_neutral.GAMMA1,
+        ),
+    )
     m = pmsm.linear_model(pmsm.NOMINAL)
     x0, u0 = operating_point()
     T, h = HORIZON["unknown-input"]
-    out["unknown-input"] = (UnknownInputSystem.from_matrices(m["A"], m["B"], m["C"], m["D"], m["L"]), ev.Setup(
-        u=lambda ts: np.tile(u0, (np.atleast_1d(ts).size, 1)), disturbance=_step(LOAD, T / 4), x0=x0, e0=[EY0, E10],
-        t_end=T, h=h, window=T / 2, noise_std=NOISE["unknown-input"], noise_band=NOISE_BAND, seed=SEED,
-        breaks=(T / 4,), poles=[POLE], sliding_gain=GAMMA1, perturb=_pmsm_perturb))
+    out["unknown-input"] = (
+        UnknownInputSystem.from_matrices(m["A"], m["B"], m["C"], m["D"], m["L"]),
+        ev.Setup(
+            u=lambda ts: np.tile(u0, (np.atleast_1d(ts).size, 1)),
+            disturbance=_step(LOAD, T / 4),
+            x0=x0,
+            e0=[EY0, E10],
+            t_end=T,
+            h=h,
+            window=T / 2,
+            noise_std=NOISE["unknown-input"],
+            noise_band=NOISE_BAND,
+            seed=SEED,
+            breaks=(T / 4,),
+            poles=[POLE],
+            sliding_gain=GAMMA1,
+            perturb=_pmsm_perturb,
+        ),
+    )
     s5 = ch5_lipschitz.robot("z234", ch5_lipschitz.GAIN_SMALL)
     T, h = HORIZON["lipschitz"]
-    out["lipschitz"] = (s5, ev.Setup(
-        u=_sin(), disturbance=_step(DISTURBANCE, T / 4), x0=ch5_lipschitz.X0, e0=-(s5.L @ ch5_lipschitz.X0), t_end=T,
-        h=h, window=T / 2, noise_std=NOISE["lipschitz"], noise_band=NOISE_BAND, seed=SEED, breaks=(T / 4,),
-        sliding_gain=ch5_lipschitz.GAMMA1))
+    out["lipschitz"] = (
+        s5,
+        ev.Setup(
+            u=_sin(),
+            disturbance=_step(DISTURBANCE, T / 4),
+            x0=ch5_lipschitz.X0,
+            e0=-(s5.L @ ch5_lipschitz.X0),
+            t_end=T,
+            h=h,
+            window=T / 2,
+            noise_std=NOISE["lipschitz"],
+            noise_band=NOISE_BAND,
+            seed=SEED,
+            breaks=(T / 4,),
+            sliding_gain=ch5_lipschitz.GAMMA1,
+        ),
+    )
     T, h = HORIZON["descriptor"]
-    out["descriptor"] = (ch6_seventh_order.system(), ev.Setup(
-        u=_sin(0.5), disturbance=_rows(ch6_seventh_order.d_unknown), x0=[1.0, -1.0, 0.5, 0.0], e0=ch6_seventh_order.E0,
-        t_end=T, h=h, window=T / 2, noise_std=NOISE["descriptor"], noise_band=NOISE_BAND, seed=SEED, breaks=(2.0,),
-        sliding_gain=ch6_seventh_order.GAMMA1))
+    out["descriptor"] = (
+        ch6_seventh_order.system(),
+        ev.Setup(
+            u=_sin(0.5),
+            disturbance=_rows(ch6_seventh_order.d_unknown),
+            x0=[1.0, -1.0, 0.5, 0.0],
+            e0=ch6_seventh_order.E0,
+            t_end=T,
+            h=h,
+            window=T / 2,
+            noise_std=NOISE["descriptor"],
+            noise_band=NOISE_BAND,
+            seed=SEED,
+            breaks=(2.0,),
+            sliding_gain=ch6_seventh_order.GAMMA1,
+        ),
+    )
     return out
 
 

@@ -18,6 +18,7 @@ own results, not thesis claims: nothing here is counted in the scoreboard (the e
   unknown input observer on each class's example, under unknown inputs, noise and ±10 %
   parameter errors.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -29,8 +30,8 @@ from ..formatting import fmt_num
 from ..simulate import pmsm
 from ..tolerances import NEGLIGIBLE_FRACTION, PERF_COMPARABLE_RATIO
 from . import beyond_evaluation, beyond_sampled
-from .ch4_design import GAMMA1
 from ._common import Assumption, ChapterResult, FigureSpec
+from .ch4_design import GAMMA1
 
 __all__ = ["CHAPTER", "ASSUMPTIONS", "FIGURES", "run", "sampled_descriptor", "comparison_table"]
 
@@ -41,34 +42,49 @@ DESCRIPTOR_H = (0.01, 0.1, 1.0)
 OBSERVERS = ("SMFO", "functional Luenberger", "full order")
 
 ASSUMPTIONS = [
-    Assumption("beyond.plant", "Sampled-data and discrete-law studies: the PMSM's design model (4.57a) itself is the "
-               "plant (per unit, t_base = 1.06 ms), held at the steady state of 1 pu speed with no load, the load "
-               "step 0.2 pu at 80 pu; inputs held over each sample (a digital drive), Fig. 4.2's initial errors.",
-               "With plant = model the discrete design's error is the reaching law's alone and every difference "
-               "between the observers is due to sampling; the closed sensorless loop of Chapter 4 would mix in the "
-               "controller's sampling."),
-    Assumption("beyond.naive", "The continuous observer 'implemented naively at sample time h' is its forward-Euler "
-               "step, with its inputs held (also shown: the exact discretisation of the observer with held inputs).",
-               "Forward Euler is the plain digital implementation of an ODE; the held-input discretisation is what "
-               "c2d of the observer gives. Both keep the continuous sign term sgn(e_y[k]) over a sample."),
-    Assumption("beyond.law", "Discrete switching law: the equivalent-control step a = 0 (and Gao's a = 1/2 in the "
-               "law study) with switching part sigma = Gamma1 h, Gamma1 = 0.0001 (§4.4.5); N22 of the discrete "
-               "design at exp(-0.15 h), the ZOH image of the thesis' pole.",
-               "sigma = Gamma1 h is what the continuous gain moves e_y in one sample; the ZOH image of -0.15 keeps the "
-               "continuous design's speed of convergence."),
-    Assumption("beyond.eval", "Evaluation: each class's chapter example with its own inputs and initial conditions "
-               "(§3.4: tau = 1, u = sin t; PMSM as above, load 0.2 pu at T/4; robot z = (x2, x3, x4) with g = 0.333; "
-               "§6.4: its unknown input); noise band-limited (64 sinusoids up to 5 rad per time unit, seeded), "
-               "std 0.01 (1e-3 pu for the PMSM's currents); a disturbance of 10 % of the input amplitude where the "
-               "class has no unknown input; parameters: every state matrix (and g) scaled by 1 +- 10 %, for the "
-               "PMSM R_s, L_d, L_q (§4.4.5's test).",
-               "The thesis gives no evaluation protocol; these are the signals its own simulations use, and "
-               "disturbances of a size that leaves every observer in its linear range."),
-    Assumption("beyond.poles", "Baselines: the functional Luenberger observer is the chapter's algebra without "
-               "sliding part (all of N placed); its and the full-order observer's poles are their fixed modes and "
-               "-rho (1, 1.5, 2, ...), rho the decay rate of the SMFO's slowest N22 mode; in Chapter 5 the LMI "
-               "chooses them.",
-               "No baseline is slower than the SMFO, so a comparison of accuracy is not one of bandwidth."),
+    Assumption(
+        "beyond.plant",
+        "Sampled-data and discrete-law studies: the PMSM's design model (4.57a) itself is the "
+        "plant (per unit, t_base = 1.06 ms), held at the steady state of 1 pu speed with no load, the load "
+        "step 0.2 pu at 80 pu; inputs held over each sample (a digital drive), Fig. 4.2's initial errors.",
+        "With plant = model the discrete design's error is the reaching law's alone and every difference "
+        "between the observers is due to sampling; the closed sensorless loop of Chapter 4 would mix in the "
+        "controller's sampling.",
+    ),
+    Assumption(
+        "beyond.naive",
+        "The continuous observer 'implemented naively at sample time h' is its forward-Euler "
+        "step, with its inputs held (also shown: the exact discretisation of the observer with held inputs).",
+        "Forward Euler is the plain digital implementation of an ODE; the held-input discretisation is what "
+        "c2d of the observer gives. Both keep the continuous sign term sgn(e_y[k]) over a sample.",
+    ),
+    Assumption(
+        "beyond.law",
+        "Discrete switching law: the equivalent-control step a = 0 (and Gao's a = 1/2 in the "
+        "law study) with switching part sigma = Gamma1 h, Gamma1 = 0.0001 (§4.4.5); N22 of the discrete "
+        "design at exp(-0.15 h), the ZOH image of the thesis' pole.",
+        "sigma = Gamma1 h is what the continuous gain moves e_y in one sample; the ZOH image of -0.15 keeps the "
+        "continuous design's speed of convergence.",
+    ),
+    Assumption(
+        "beyond.eval",
+        "Evaluation: each class's chapter example with its own inputs and initial conditions "
+        "(§3.4: tau = 1, u = sin t; PMSM as above, load 0.2 pu at T/4; robot z = (x2, x3, x4) with g = 0.333; "
+        "§6.4: its unknown input); noise band-limited (64 sinusoids up to 5 rad per time unit, seeded), "
+        "std 0.01 (1e-3 pu for the PMSM's currents); a disturbance of 10 % of the input amplitude where the "
+        "class has no unknown input; parameters: every state matrix (and g) scaled by 1 +- 10 %, for the "
+        "PMSM R_s, L_d, L_q (§4.4.5's test).",
+        "The thesis gives no evaluation protocol; these are the signals its own simulations use, and "
+        "disturbances of a size that leaves every observer in its linear range.",
+    ),
+    Assumption(
+        "beyond.poles",
+        "Baselines: the functional Luenberger observer is the chapter's algebra without "
+        "sliding part (all of N placed); its and the full-order observer's poles are their fixed modes and "
+        "-rho (1, 1.5, 2, ...), rho the decay rate of the SMFO's slowest N22 mode; in Chapter 5 the LMI "
+        "chooses them.",
+        "No baseline is slower than the SMFO, so a comparison of accuracy is not one of bandwidth.",
+    ),
 ]
 
 
@@ -150,20 +166,25 @@ def evaluation_findings(comparisons: dict) -> list[str]:
         parts = []
         for sc in SCENARIOS:
             sm = c.table[("SMFO", sc.name)].rms
-            rel = "; ".join(f"{o}: {_ratio_word(sm, c.table[(o, sc.name)].rms)}" for o in OBSERVERS[1:]
-                            if (o, sc.name) in c.table)
+            rel = "; ".join(
+                f"{o}: {_ratio_word(sm, c.table[(o, sc.name)].rms)}" for o in OBSERVERS[1:] if (o, sc.name) in c.table
+            )
             parts.append(f"{sc.name}: RMS {_fmt(sm)} ({rel})")
         miss = "".join(f" The {o} observer does not exist: {why}" for o, why in c.missing.items())
-        out.append(f"**Evaluation, {beyond_evaluation.CLASSES[kind]}.** SMFO's steady RMS error and how it compares "
-                   f"(ratio beyond {PERF_COMPARABLE_RATIO:g} counts as better or worse) — " + "; ".join(parts) + "." + miss)
+        out.append(
+            f"**Evaluation, {beyond_evaluation.CLASSES[kind]}.** SMFO's steady RMS error and how it compares "
+            f"(ratio beyond {PERF_COMPARABLE_RATIO:g} counts as better or worse) — " + "; ".join(parts) + "." + miss
+        )
     pm = comparisons["unknown-input"]
     s_noise, f_noise = pm.table[("SMFO", "noise")].rms, pm.table[("functional Luenberger", "noise")].rms
-    out.append(f"**Noise on the PMSM.** With current noise of {fmt_num(pm.noise_std)} pu the SMFO's speed estimate errs by "
-               f"{_fmt(s_noise)} pu RMS ({fmt_num(s_noise / pm.noise_std, 3)} times the noise) and the functional Luenberger "
-               f"observer's by {_fmt(f_noise)}: the design matches the unknown input through D = [n_d; n_q; −1/J_m] with "
-               "n_d = n_q = 0.0001, which makes E of §4.4.4 (|E21| ≈ 100) feed the measured currents into the speed "
-               f"estimate almost undamped; the full-order UIO (H = D (C D)⁺) peaks at "
-               f"{_fmt(pm.table[('full order', 'initial error')].overshoot)} times its initial error for the same reason.")
+    out.append(
+        f"**Noise on the PMSM.** With current noise of {fmt_num(pm.noise_std)} pu the SMFO's speed estimate errs by "
+        f"{_fmt(s_noise)} pu RMS ({fmt_num(s_noise / pm.noise_std, 3)} times the noise) and the functional Luenberger "
+        f"observer's by {_fmt(f_noise)}: the design matches the unknown input through D = [n_d; n_q; −1/J_m] with "
+        "n_d = n_q = 0.0001, which makes E of §4.4.4 (|E21| ≈ 100) feed the measured currents into the speed "
+        f"estimate almost undamped; the full-order UIO (H = D (C D)⁺) peaks at "
+        f"{_fmt(pm.table[('full order', 'initial error')].overshoot)} times its initial error for the same reason."
+    )
     return out
 
 
@@ -184,7 +205,7 @@ def sampled_findings(st: dict, law: dict, saw: dict, desc: dict) -> list[str]:
         "**§6.4 sampled.** The descriptor example's ZOH model (E = [I 0] after x = V [ω; d]) designed in discrete time: "
         + "; ".join(f"h = {fmt_num(k)}: {v}" for k, v in desc.items())
         + ". In continuous time the unknown input d(t) and y(t) = C̄ ω + W d enter the same instant; sampled, d[k] moves "
-          "ω[k+1] through ∫ e^{Ās} ds D, and Theorem 1's equations lose their solution.",
+        "ω[k+1] through ∫ e^{Ās} ds D, and Theorem 1's equations lose their solution.",
         f"**Discrete switching law (proved band).** e_y[k+1] = a e_y − σ sgn e_y + d with σ = Γ1 h = "
         f"{fmt_num(GAMMA1 * law['h'], 3)}: the equivalent-control step "
         f"(a = 0) reaches the band in {l0['reached']} steps, Gao's a = 1/2 in {g0['reached']}; after reaching |e_y| ≤ "
@@ -222,33 +243,58 @@ def recomputed(st: dict, law: dict, saw: dict, comparisons: dict) -> dict[str, R
     """The values of ``claims/beyond.toml`` (none is printed in the thesis: never counted)."""
     tb = st["t_base_s"] * 1e3
     return {
-        "beyond.h_div": Recomputed(st["h_div"], display=f"{fmt_num(st['h_div'], 4)} pu ({fmt_num(st['h_div'] * tb, 3)} ms)"),
-        "beyond.h_chatter": Recomputed(st["h_chatter"],
-                                       display=f"{fmt_num(st['h_chatter'], 4)} pu ({fmt_num(st['h_chatter'] * tb, 3)} ms)"),
-        "beyond.sawtooth_band": Recomputed(saw["measured_pp"], display=f"peak-to-peak {fmt_num(saw['measured_pp'], 3)}, "
-                                                                       f"σ = Γ1 h = {fmt_num(saw['sigma'], 3)}"),
-        "beyond.discrete_band": Recomputed(law["laws"][("deadbeat", False)]["band"],
-                                           display=f"Δ = {fmt_num(law['laws'][('deadbeat', False)]['band'], 4)}"),
-        "beyond.pmsm_noise_gain": Recomputed(comparisons["unknown-input"].table[("SMFO", "noise")].rms
-                                             / comparisons["unknown-input"].noise_std,
-                                             display=fmt_num(comparisons["unknown-input"].table[("SMFO", "noise")].rms
-                                                             / comparisons["unknown-input"].noise_std, 3)),
+        "beyond.h_div": Recomputed(
+            st["h_div"], display=f"{fmt_num(st['h_div'], 4)} pu ({fmt_num(st['h_div'] * tb, 3)} ms)"
+        ),
+        "beyond.h_chatter": Recomputed(
+            st["h_chatter"], display=f"{fmt_num(st['h_chatter'], 4)} pu ({fmt_num(st['h_chatter'] * tb, 3)} ms)"
+        ),
+        "beyond.sawtooth_band": Recomputed(
+            saw["measured_pp"],
+            display=f"peak-to-peak {fmt_num(saw['measured_pp'], 3)}, σ = Γ1 h = {fmt_num(saw['sigma'], 3)}",
+        ),
+        "beyond.discrete_band": Recomputed(
+            law["laws"][("deadbeat", False)]["band"],
+            display=f"Δ = {fmt_num(law['laws'][('deadbeat', False)]['band'], 4)}",
+        ),
+        "beyond.pmsm_noise_gain": Recomputed(
+            comparisons["unknown-input"].table[("SMFO", "noise")].rms / comparisons["unknown-input"].noise_std,
+            display=fmt_num(
+                comparisons["unknown-input"].table[("SMFO", "noise")].rms / comparisons["unknown-input"].noise_std, 3
+            ),
+        ),
     }
 
 
 #: figure name → (caption, data key)
 FIGURES = [
-    FigureSpec("fig_beyond_sampled", "The continuous PMSM observer run at sample time h: steady peak-to-peak speed "
-               "error against h for forward Euler, held inputs and the discrete design of the ZOH model, with the "
-               "1 % threshold, h_chatter (bisection) and h_div (spectral radius of I + h N); e_y's band against the "
-               "band theorem and σ = Γ1 h.", (), ("beyond.plant", "beyond.naive", "beyond.law")),
-    FigureSpec("fig_beyond_band", "The discrete switching law on the ZOH PMSM (h = 1 pu): e_y in its proved band "
-               "after reaching; e_1 with the injection into e_1 (→ 0) and without (within g·Δ∞).", (),
-               ("beyond.plant", "beyond.law")),
-] + [FigureSpec(f"fig_beyond_perf_{k.replace('-', '_')}", f"Performance evaluation, {label}: ‖ẑ − z‖ of the SMFO, the "
-                f"functional Luenberger observer and the full-order observer in each scenario, and the table of RMS, "
-                "peak (steady window), settling time and transient peak.", (), ("beyond.eval", "beyond.poles"))
-     for k, label in beyond_evaluation.CLASSES.items()]
+    FigureSpec(
+        "fig_beyond_sampled",
+        "The continuous PMSM observer run at sample time h: steady peak-to-peak speed "
+        "error against h for forward Euler, held inputs and the discrete design of the ZOH model, with the "
+        "1 % threshold, h_chatter (bisection) and h_div (spectral radius of I + h N); e_y's band against the "
+        "band theorem and σ = Γ1 h.",
+        (),
+        ("beyond.plant", "beyond.naive", "beyond.law"),
+    ),
+    FigureSpec(
+        "fig_beyond_band",
+        "The discrete switching law on the ZOH PMSM (h = 1 pu): e_y in its proved band "
+        "after reaching; e_1 with the injection into e_1 (→ 0) and without (within g·Δ∞).",
+        (),
+        ("beyond.plant", "beyond.law"),
+    ),
+] + [
+    FigureSpec(
+        f"fig_beyond_perf_{k.replace('-', '_')}",
+        f"Performance evaluation, {label}: ‖ẑ − z‖ of the SMFO, the "
+        f"functional Luenberger observer and the full-order observer in each scenario, and the table of RMS, "
+        "peak (steady window), settling time and transient peak.",
+        (),
+        ("beyond.eval", "beyond.poles"),
+    )
+    for k, label in beyond_evaluation.CLASSES.items()
+]
 
 
 def run() -> ChapterResult:
@@ -265,8 +311,21 @@ def run() -> ChapterResult:
     comparisons = beyond_evaluation.evaluate()
     findings = sampled_findings(st, law, saw, desc) + evaluation_findings(comparisons)
     tables = {k: comparison_table(c) for k, c in comparisons.items()}
-    data = dict(sampled=st, law={k: dict(v, run=v["run"]) for k, v in law["laws"].items()}, law_h=law["h"],
-                perf={k: dict(runs=c.runs, table=tables[k], missing=c.missing) for k, c in comparisons.items()},
-                tables=tables, labels=beyond_evaluation.CLASSES, t_base_s=pmsm.T_BASE_S)
-    return ChapterResult(CHAPTER, "Beyond the thesis: §7.2's future work (discrete time, performance evaluation)",
-                         recomputed(st, law, saw, comparisons), ASSUMPTIONS, FIGURES, findings, data=data)
+    data = dict(
+        sampled=st,
+        law={k: dict(v, run=v["run"]) for k, v in law["laws"].items()},
+        law_h=law["h"],
+        perf={k: dict(runs=c.runs, table=tables[k], missing=c.missing) for k, c in comparisons.items()},
+        tables=tables,
+        labels=beyond_evaluation.CLASSES,
+        t_base_s=pmsm.T_BASE_S,
+    )
+    return ChapterResult(
+        CHAPTER,
+        "Beyond the thesis: §7.2's future work (discrete time, performance evaluation)",
+        recomputed(st, law, saw, comparisons),
+        ASSUMPTIONS,
+        FIGURES,
+        findings,
+        data=data,
+    )

@@ -14,6 +14,7 @@ Two studies on the PMSM's design model (4.57a) in per unit (time unit t_base = 1
   found by bisection) and at which it diverges (the spectral radius of I + h N reaches 1,
   computed), and the saw-tooth of Fig. 4.6 as the band of Gao's law.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -26,10 +27,18 @@ from ..simulate.sampled_data import discrete_observer, euler_divergence_step, na
 from ..systems import UnknownInputSystem
 from ..tolerances import BISECT_REL, NEGLIGIBLE_FRACTION
 from .ch4_design import GAMMA1, POLE
-from .ch4_drive import EY0, E10, LOAD, STEP, drive_design, sampled_relay_sawtooth
+from .ch4_drive import E10, EY0, LOAD, STEP, drive_design, sampled_relay_sawtooth
 
-__all__ = ["H_GRID", "H_LAW", "operating_point", "study_runs", "sampled_study", "chatter_step", "law_study",
-           "sawtooth_band"]
+__all__ = [
+    "H_GRID",
+    "H_LAW",
+    "operating_point",
+    "study_runs",
+    "sampled_study",
+    "chatter_step",
+    "law_study",
+    "sawtooth_band",
+]
 
 #: sample times of the study (per unit; 0.05 pu = 53 µs … 5 pu = 5.3 ms)
 H_GRID = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0)
@@ -103,8 +112,9 @@ def study_runs(h: float, des, which=("euler", "hold", "discrete")) -> dict:
         law = ReachingLaw(LAWS["deadbeat"], GAMMA1 * h)
         for key, dec in (("discrete", True), ("discrete_c0", False)):
             if key in which:
-                out[key] = discrete_observer(dd.design, law, Y, U, Z, Z[0] - e0 - dd.design.E @ Y[0], h, DIVERGED,
-                                             decouple=dec)
+                out[key] = discrete_observer(
+                    dd.design, law, Y, U, Z, Z[0] - e0 - dd.design.E @ Y[0], h, DIVERGED, decouple=dec
+                )
     out["t_load"] = float(np.ceil(T_LOAD / h - 1e-9) * h)
     return out
 
@@ -121,8 +131,11 @@ def _steady(run, t_load: float) -> dict:
     if np.isfinite(run.diverged_at):
         return {"e1_pp": float("inf"), "ey_pp": float("inf"), "e1_peak": float("inf")}
     w = run.t >= t_load - 1e-9
-    return {"e1_pp": float(np.ptp(run.e[w, 1])), "ey_pp": float(np.ptp(run.ey[w, 0])),
-            "e1_peak": float(np.max(np.abs(run.e[w, 1])))}
+    return {
+        "e1_pp": float(np.ptp(run.e[w, 1])),
+        "ey_pp": float(np.ptp(run.ey[w, 0])),
+        "e1_peak": float(np.max(np.abs(run.e[w, 1]))),
+    }
 
 
 def sampled_study() -> dict:
@@ -147,9 +160,16 @@ def sampled_study() -> dict:
         band_ok.append(_euler_band_check(runs["euler"], des, h))
     h_div = euler_divergence_step(des.N)
     rho = [float(np.max(np.abs(np.linalg.eigvals(np.eye(2) + h * des.N)))) for h in H_GRID]
-    return {"h": list(H_GRID), "runs": res, "h_div": h_div, "rho_euler": rho,
-            "h_chatter": chatter_step(des, h_div), "threshold": NEGLIGIBLE_FRACTION * STEP, "band_check": band_ok,
-            "t_base_s": pmsm.T_BASE_S}
+    return {
+        "h": list(H_GRID),
+        "runs": res,
+        "h_div": h_div,
+        "rho_euler": rho,
+        "h_chatter": chatter_step(des, h_div),
+        "threshold": NEGLIGIBLE_FRACTION * STEP,
+        "band_check": band_ok,
+        "t_base_s": pmsm.T_BASE_S,
+    }
 
 
 def chatter_step(des, h_div: float) -> float:
@@ -191,8 +211,13 @@ def _euler_band_check(run, des, h: float) -> dict:
     d = ey[1:] - a * ey[:-1] + sigma * np.sign(ey[:-1])
     w = run.t[:-1] >= T_LOAD - 1e-9
     band = quasi_sliding_band(a, sigma, float(np.max(np.abs(d[w]))))
-    return {"checked": True, "band": band, "max_ey": float(np.max(np.abs(ey[1:][w]))), "sigma": sigma,
-            "holds": bool(np.max(np.abs(ey[1:][w])) <= band * (1 + 1e-9))}
+    return {
+        "checked": True,
+        "band": band,
+        "max_ey": float(np.max(np.abs(ey[1:][w]))),
+        "sigma": sigma,
+        "holds": bool(np.max(np.abs(ey[1:][w])) <= band * (1 + 1e-9)),
+    }
 
 
 def law_study() -> dict:
@@ -215,9 +240,15 @@ def law_study() -> dict:
             ub = ultimate_bound(Nb, 1, law, dec)
             k0 = run.reached
             band = law.band(float(np.max(run.delta[k0:]))) if k0 is not None else float("inf")
-            out["laws"][(name, dec)] = dict(run=run, bound=ub, reached=k0, band=band,
-                                            in_band=bool(k0 is not None and np.max(np.abs(run.ey[k0:])) <= band * (1 + 1e-9)),
-                                            e1_end=float(np.max(np.abs(run.e1[-1]))), e1_ok=_e1_check(run, Nb, ub, dec))
+            out["laws"][(name, dec)] = dict(
+                run=run,
+                bound=ub,
+                reached=k0,
+                band=band,
+                in_band=bool(k0 is not None and np.max(np.abs(run.ey[k0:])) <= band * (1 + 1e-9)),
+                e1_end=float(np.max(np.abs(run.e1[-1]))),
+                e1_ok=_e1_check(run, Nb, ub, dec),
+            )
     return out
 
 
@@ -253,5 +284,12 @@ def sawtooth_band() -> dict:
     tail = slice(len(e) // 2, None)
     delta = float(np.max(np.abs(Ad[0, 1] * e[tail, 1])))
     band = quasi_sliding_band(Ad[0, 0], -Bd[0, 0], delta)
-    return {"h_s": saw["h_s"], "measured": saw["band"], "measured_pp": float(np.ptp(e[tail, 0])), "predicted": band,
-            "sigma": float(-Bd[0, 0]), "a": float(Ad[0, 0]), "delta": delta}
+    return {
+        "h_s": saw["h_s"],
+        "measured": saw["band"],
+        "measured_pp": float(np.ptp(e[tail, 0])),
+        "predicted": band,
+        "sigma": float(-Bd[0, 0]),
+        "a": float(Ad[0, 0]),
+        "delta": delta,
+    }

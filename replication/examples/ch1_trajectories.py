@@ -7,6 +7,7 @@ same system characteristics and equations as the Luenberger Observer", §1.4).  
 choices below are declared assumptions (``ASSUMPTIONS``), standard ones, not tuned to
 any picture; the claims are computed from the runs.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,9 +19,22 @@ from ..observers import luenberger, utkin
 from ..tolerances import ENVELOPE_SLACK, MIN_ORDER, SLIDING_ZERO
 from ._common import Assumption, ChapterResult, FigureSpec
 
-__all__ = ["E0", "T_END", "luenberger_design", "winding", "winding_form", "spiral_stats", "observed_plant_check",
-           "utkin_design", "utkin_errors", "closed_form_reaching_time", "sign_changes", "explicit_euler", "utkin_stats",
-           "run"]
+__all__ = [
+    "E0",
+    "T_END",
+    "luenberger_design",
+    "winding",
+    "winding_form",
+    "spiral_stats",
+    "observed_plant_check",
+    "utkin_design",
+    "utkin_errors",
+    "closed_form_reaching_time",
+    "sign_changes",
+    "explicit_euler",
+    "utkin_stats",
+    "run",
+]
 
 
 #: the double integrator θ'' = u: position θ = x1 measured, velocity ω = x2 estimated
@@ -28,8 +42,10 @@ A = np.array([[0.0, 1.0], [0.0, 0.0]])
 B = np.array([[0.0], [1.0]])
 C = np.array([[1.0, 0.0]])
 ZETA, OMEGA = 1 / np.sqrt(2.0), 1.0  # Luenberger poles: s^2 + 2 ζ ω s + ω^2
-LUENBERGER_POLES = [complex(-ZETA * OMEGA, OMEGA * np.sqrt(1 - ZETA ** 2)),
-                    complex(-ZETA * OMEGA, -OMEGA * np.sqrt(1 - ZETA ** 2))]
+LUENBERGER_POLES = [
+    complex(-ZETA * OMEGA, OMEGA * np.sqrt(1 - ZETA**2)),
+    complex(-ZETA * OMEGA, -OMEGA * np.sqrt(1 - ZETA**2)),
+]
 UTKIN_POLE, UTKIN_M = -OMEGA, 2.0  # eig(A11 + L1 A21) and the sliding gain of (2.69)
 E0 = np.array([1.0, 1.0])  # e(0) = x(0) − x̂(0)
 T_END, H = 10.0, 1e-3
@@ -41,26 +57,37 @@ RING = 24  # initial errors on the unit circle for "starting at an arbitrary poi
 OSCILLATION_SIGN_CHANGES = 2
 
 ASSUMPTIONS = [
-    Assumption("ch1.plant", "The second-order system of Figs. 1.3 and 1.4 is the double integrator x1' = x2, x2' = u "
-               "(position x1 measured, y = x1; velocity x2 estimated), i.e. the motion equations (1.4)-(1.5) with D = 0, "
-               "J = 1 and the torque as input.",
-               "The thesis gives no system. §1.3.1 discusses observers for position and velocity control, and the "
-               "double integrator is the standard model of that problem; it has no time scale of its own, so nothing "
-               "in it is tuned. e1 is the measured error, as §1.4 requires (e1 reaches zero in finite time)."),
-    Assumption("ch1.luenberger_poles", "Luenberger poles at s^2 + 2 zeta omega s + omega^2 with zeta = 1/sqrt(2), "
-               "omega = 1 rad/s: -0.7071 +- 0.7071i, K = [sqrt(2); 1].",
-               "The thesis gives no gain. zeta = 1/sqrt(2) is the textbook (Butterworth) choice for a second-order "
-               "observer; for the double integrator omega only rescales time. Any zeta < 1 gives complex poles, which "
-               "in two dimensions is exactly what makes the error spiral (claim ch1.fig13_arbitrary_start)."),
-    Assumption("ch1.utkin_gains", "Utkin observer (2.67)-(2.69) with eig(A11 + L1 A21) = -1 (= -omega, L1 = -1) and "
-               "M = 2.",
-               "Same time scale as the Luenberger observer. M must exceed |A21 xbar1 + A22 ybar| on the reaching "
-               "phase; from e(0) = (1, 1) that is at most 1 here (measured along the run), and M = 2 is the round "
-               "value with a factor 2 of margin."),
-    Assumption("ch1.e0", "Both figures start from e(0) = (1, 1) and run 10 s; the Utkin observer is integrated with "
-               "the implicit sliding-mode scheme at h = 1 ms, the Luenberger error exactly on the same grid.",
-               "The thesis says only 'starting at an arbitrary point in the error space'; the claim "
-               "ch1.fig13_arbitrary_start checks 24 starts on the unit circle as well."),
+    Assumption(
+        "ch1.plant",
+        "The second-order system of Figs. 1.3 and 1.4 is the double integrator x1' = x2, x2' = u "
+        "(position x1 measured, y = x1; velocity x2 estimated), i.e. the motion equations (1.4)-(1.5) with D = 0, "
+        "J = 1 and the torque as input.",
+        "The thesis gives no system. §1.3.1 discusses observers for position and velocity control, and the "
+        "double integrator is the standard model of that problem; it has no time scale of its own, so nothing "
+        "in it is tuned. e1 is the measured error, as §1.4 requires (e1 reaches zero in finite time).",
+    ),
+    Assumption(
+        "ch1.luenberger_poles",
+        "Luenberger poles at s^2 + 2 zeta omega s + omega^2 with zeta = 1/sqrt(2), "
+        "omega = 1 rad/s: -0.7071 +- 0.7071i, K = [sqrt(2); 1].",
+        "The thesis gives no gain. zeta = 1/sqrt(2) is the textbook (Butterworth) choice for a second-order "
+        "observer; for the double integrator omega only rescales time. Any zeta < 1 gives complex poles, which "
+        "in two dimensions is exactly what makes the error spiral (claim ch1.fig13_arbitrary_start).",
+    ),
+    Assumption(
+        "ch1.utkin_gains",
+        "Utkin observer (2.67)-(2.69) with eig(A11 + L1 A21) = -1 (= -omega, L1 = -1) and M = 2.",
+        "Same time scale as the Luenberger observer. M must exceed |A21 xbar1 + A22 ybar| on the reaching "
+        "phase; from e(0) = (1, 1) that is at most 1 here (measured along the run), and M = 2 is the round "
+        "value with a factor 2 of margin.",
+    ),
+    Assumption(
+        "ch1.e0",
+        "Both figures start from e(0) = (1, 1) and run 10 s; the Utkin observer is integrated with "
+        "the implicit sliding-mode scheme at h = 1 ms, the Luenberger error exactly on the same grid.",
+        "The thesis says only 'starting at an arbitrary point in the error space'; the claim "
+        "ch1.fig13_arbitrary_start checks 24 starts on the unit circle as well.",
+    ),
 ]
 
 
@@ -142,10 +169,19 @@ def spiral_stats(obs, e0, t) -> dict:
     alpha, kappa = float(np.max(w.real)), float(np.linalg.cond(V))
     norm = np.linalg.norm(e, axis=1)
     envelope = kappa * np.exp(alpha * t) * norm[0]
-    return dict(e=e, **winding(e, F), definite=definite, omega_min=omega_min, alpha=alpha, kappa=kappa,
-                n0=float(norm[0]), nT=float(norm[-1]),
-                enveloped=bool(np.all(norm <= envelope * (1 + ENVELOPE_SLACK))),
-                norm_monotone=bool(np.all(np.diff(norm) <= 0)), complex_poles=bool(np.all(np.abs(w.imag) > 0)))
+    return dict(
+        e=e,
+        **winding(e, F),
+        definite=definite,
+        omega_min=omega_min,
+        alpha=alpha,
+        kappa=kappa,
+        n0=float(norm[0]),
+        nT=float(norm[-1]),
+        enveloped=bool(np.all(norm <= envelope * (1 + ENVELOPE_SLACK))),
+        norm_monotone=bool(np.all(np.diff(norm) <= 0)),
+        complex_poles=bool(np.all(np.abs(w.imag) > 0)),
+    )
 
 
 def observed_plant_check(obs, t) -> float:
@@ -282,12 +318,25 @@ def utkin_stats(obs, e0) -> dict:
     order, dev = _decay_order(obs, e0, ts, lam)
     te, ee = explicit_euler(obs, e0)
     late = te > ts + 0.1
-    return dict(sim=sim, e=e, ts=ts, ts_closed=closed_form_reaching_time(obs, e0),
-                e1_after=float(np.max(np.abs(e[after, 0]))), drift=float(np.max(drift, initial=0.0)), lam=lam,
-                decay_dev=dev, decay_order=order, e2_min_after=float(np.min(np.abs(e[after, 1]))),
-                e2_monotone=bool(np.all(np.diff(np.abs(e[after, 1])) < 0)), nT=float(np.linalg.norm(e[-1])),
-                changes=(sign_changes(e[:, 0]), sign_changes(e[:, 1])), euler_t=te, euler_e=ee,
-                euler_changes=sign_changes(ee[late, 0]), euler_amp=float(np.max(np.abs(ee[late, 0]))))
+    return dict(
+        sim=sim,
+        e=e,
+        ts=ts,
+        ts_closed=closed_form_reaching_time(obs, e0),
+        e1_after=float(np.max(np.abs(e[after, 0]))),
+        drift=float(np.max(drift, initial=0.0)),
+        lam=lam,
+        decay_dev=dev,
+        decay_order=order,
+        e2_min_after=float(np.min(np.abs(e[after, 1]))),
+        e2_monotone=bool(np.all(np.diff(np.abs(e[after, 1])) < 0)),
+        nT=float(np.linalg.norm(e[-1])),
+        changes=(sign_changes(e[:, 0]), sign_changes(e[:, 1])),
+        euler_t=te,
+        euler_e=ee,
+        euler_changes=sign_changes(ee[late, 0]),
+        euler_amp=float(np.max(np.abs(ee[late, 0]))),
+    )
 
 
 def _decay_order(obs, e0, ts, lam) -> tuple[float, float]:
@@ -313,24 +362,31 @@ def _fig13_claims(obs, t) -> tuple[dict, ErrorPortrait]:
     same = all(r["monotone"] and r["sense"] == st["sense"] and r["enveloped"] and r["nT"] < r["n0"] for r in ring)
     rc = {
         "ch1.fig13_spiral": Recomputed(
-            st["definite"] and st["monotone"] and abs(st["angle"]) >= st["omega_min"] * T_END and st["enveloped"]
+            st["definite"]
+            and st["monotone"]
+            and abs(st["angle"]) >= st["omega_min"] * T_END
+            and st["enveloped"]
             and st["nT"] < st["n0"],
             display=f"e x e' = e'Qe is {'definite' if st['definite'] else 'indefinite'}, so the angle turns at a rate of "
-                    f"at least {fmt_num(st['omega_min'], 4)} rad/s without end; e(0) = (1, 1): it winds monotonically "
-                    f"({sense}) through {fmt_num(abs(st['angle']), 4)} rad "
-                    f"({fmt_num(turns, 3)} turns) in {T_END:g} s while ||e|| falls from {fmt_num(st['n0'], 4)} to "
-                    f"{st['nT']:.2e} inside kappa exp({fmt_num(st['alpha'], 4)} t) ||e(0)|| (kappa = {fmt_num(st['kappa'], 4)}); "
-                    f"||e(t)|| is {'non-increasing' if st['norm_monotone'] else 'not monotone (A - K C is not normal)'}. "
-                    f"The observer simulated on the plant (u = sin t) reproduces the error equation to {sim_dev:.1e}.",
-            depends_on=("ch1.plant", "ch1.luenberger_poles", "ch1.e0")),
+            f"at least {fmt_num(st['omega_min'], 4)} rad/s without end; e(0) = (1, 1): it winds monotonically "
+            f"({sense}) through {fmt_num(abs(st['angle']), 4)} rad "
+            f"({fmt_num(turns, 3)} turns) in {T_END:g} s while ||e|| falls from {fmt_num(st['n0'], 4)} to "
+            f"{st['nT']:.2e} inside kappa exp({fmt_num(st['alpha'], 4)} t) ||e(0)|| (kappa = {fmt_num(st['kappa'], 4)}); "
+            f"||e(t)|| is {'non-increasing' if st['norm_monotone'] else 'not monotone (A - K C is not normal)'}. "
+            f"The observer simulated on the plant (u = sin t) reproduces the error equation to {sim_dev:.1e}.",
+            depends_on=("ch1.plant", "ch1.luenberger_poles", "ch1.e0"),
+        ),
         "ch1.fig13_arbitrary_start": Recomputed(
             same and st["definite"] and st["complex_poles"],
             display=f"{'all' if same else 'not all'} {RING} starts on the unit circle wind monotonically in the same "
-                    f"sense and decay inside the same envelope; eig(A - K C) = {fmt_modes(obs.achieved_poles)}",
-            note=("In two dimensions e' = F e winds monotonically about the origin from every start exactly when F has "
-                  "non-real eigenvalues (then no real eigenvector exists, so e x F e never vanishes for e != 0); the "
-                  "spiral is a property of the gain (zeta < 1), not of the start or the plant."),
-            depends_on=("ch1.plant", "ch1.luenberger_poles")),
+            f"sense and decay inside the same envelope; eig(A - K C) = {fmt_modes(obs.achieved_poles)}",
+            note=(
+                "In two dimensions e' = F e winds monotonically about the origin from every start exactly when F has "
+                "non-real eigenvalues (then no real eigenvector exists, so e x F e never vanishes for e != 0); the "
+                "spiral is a property of the gain (zeta < 1), not of the start or the plant."
+            ),
+            depends_on=("ch1.plant", "ch1.luenberger_poles"),
+        ),
     }
     return rc, ErrorPortrait(t, st["e"], tuple(r["e"] for r in ring[:: RING // 8]))
 
@@ -343,31 +399,37 @@ def _fig14_claims(obs) -> tuple[dict, SlidingPortrait]:
         "ch1.fig14_e1_finite_time": Recomputed(
             bool(np.isfinite(ts) and ts < T_END and st["e1_after"] <= SLIDING_ZERO and st["drift"] < obs.M),
             display=f"t_s = {fmt_num(ts, 8)} s (closed form for this plant: {fmt_num(st['ts_closed'], 8)} s); "
-                    f"max |e1| after t_s = {st['e1_after']:.1e}; reaching condition max |A21 xbar1 + A22 ybar| = "
-                    f"{fmt_num(st['drift'], 4)} {'<' if st['drift'] < obs.M else '>='} M = {fmt_num(obs.M)} before t_s",
-            depends_on=dep),
+            f"max |e1| after t_s = {st['e1_after']:.1e}; reaching condition max |A21 xbar1 + A22 ybar| = "
+            f"{fmt_num(st['drift'], 4)} {'<' if st['drift'] < obs.M else '>='} M = {fmt_num(obs.M)} before t_s",
+            depends_on=dep,
+        ),
         "ch1.fig14_e2_asymptotic": Recomputed(
             bool(st["decay_order"] >= MIN_ORDER and st["e2_min_after"] > 0 and st["e2_monotone"]),
             display=f"after t_s, e2(t) = e2(t0) exp({fmt_num(st['lam'])} (t - t0)) (eig(A11 + L1 A21), (2.74)) to "
-                    f"{st['decay_dev']:.1e} relative at h = {H:g} s, converging at order {st['decay_order']:.2f} in h; "
-                    f"|e2| decreases strictly and is still {st['e2_min_after']:.2e} at t = {T_END:g} s (no finite-time zero)",
-            depends_on=dep),
+            f"{st['decay_dev']:.1e} relative at h = {H:g} s, converging at order {st['decay_order']:.2f} in h; "
+            f"|e2| decreases strictly and is still {st['e2_min_after']:.2e} at t = {T_END:g} s (no finite-time zero)",
+            depends_on=dep,
+        ),
         "ch1.fig14_origin": Recomputed(
             bool(st["e2_monotone"] and st["e1_after"] <= SLIDING_ZERO and st["nT"] < np.linalg.norm(E0)),
             display=f"||e(t)|| = |e2(t)| decreases strictly after t_s, ||e({T_END:g} s)|| = {st['nT']:.2e}",
-            depends_on=dep),
+            depends_on=dep,
+        ),
         "ch1.fig14_oscillatory": Recomputed(
             bool(max(st["changes"]) >= OSCILLATION_SIGN_CHANGES),
             display=f"sign changes over the run: e1 {st['changes'][0]}, e2 {st['changes'][1]} (an oscillation needs "
-                    f">= {OSCILLATION_SIGN_CHANGES}); explicit Euler at the same step: e1 changes sign "
-                    f"{st['euler_changes']} times after t_s + 0.1 s, amplitude {st['euler_amp']:.1e}",
-            note=("For any second-order plant with one measured state the sliding motion (2.74) is scalar, "
-                  "e2' = lambda e2, so it cannot oscillate, and under the reaching condition |e1| decreases strictly to "
-                  "0; here e1 reaches 0 without crossing and e2 crosses zero once during reaching. An oscillatory "
-                  "look can come from the discrete-time implementation: forward Euler at the same step chatters about "
-                  "e1 = 0 (counts in the recomputed column). Which one the thesis plotted is not known (no system, "
-                  "gains or solver are given)."),
-            depends_on=dep),
+            f">= {OSCILLATION_SIGN_CHANGES}); explicit Euler at the same step: e1 changes sign "
+            f"{st['euler_changes']} times after t_s + 0.1 s, amplitude {st['euler_amp']:.1e}",
+            note=(
+                "For any second-order plant with one measured state the sliding motion (2.74) is scalar, "
+                "e2' = lambda e2, so it cannot oscillate, and under the reaching condition |e1| decreases strictly to "
+                "0; here e1 reaches 0 without crossing and e2 crosses zero once during reaching. An oscillatory "
+                "look can come from the discrete-time implementation: forward Euler at the same step chatters about "
+                "e1 = 0 (counts in the recomputed column). Which one the thesis plotted is not known (no system, "
+                "gains or solver are given)."
+            ),
+            depends_on=dep,
+        ),
     }
     return rc, SlidingPortrait(st["sim"].t, st["e"], ts, st["euler_t"], st["euler_e"])
 
@@ -386,16 +448,23 @@ def run() -> ChapterResult:
     rc13, d13 = _fig13_claims(lu, t)
     rc14, d14 = _fig14_claims(ut)
     figures = [
-        FigureSpec("fig1_3", "Figure 1.3 regenerated: Luenberger observer error trajectory e2 against e1 for the double "
-                   "integrator (poles -0.7071 +- 0.7071i) from e(0) = (1, 1), with further starts on the unit circle "
-                   "(thin), and e1(t), e2(t).", ("ch1.fig13_spiral", "ch1.fig13_arbitrary_start"),
-                   ("ch1.plant", "ch1.luenberger_poles", "ch1.e0")),
-        FigureSpec("fig1_4", "Figure 1.4 regenerated: Utkin observer error trajectory e2 against e1 for the same plant "
-                   "(eig(A11 + L1 A21) = -1, M = 2) from e(0) = (1, 1): e1 reaches 0 at t_s (dot) and stays, e2 then "
-                   "decays as exp(-(t - t_s)); the last panel shows e1 near t_s for the implicit scheme and for forward "
-                   "Euler at the same step (chattering).",
-                   ("ch1.fig14_e1_finite_time", "ch1.fig14_e2_asymptotic", "ch1.fig14_origin", "ch1.fig14_oscillatory"),
-                   ("ch1.plant", "ch1.utkin_gains", "ch1.e0")),
+        FigureSpec(
+            "fig1_3",
+            "Figure 1.3 regenerated: Luenberger observer error trajectory e2 against e1 for the double "
+            "integrator (poles -0.7071 +- 0.7071i) from e(0) = (1, 1), with further starts on the unit circle "
+            "(thin), and e1(t), e2(t).",
+            ("ch1.fig13_spiral", "ch1.fig13_arbitrary_start"),
+            ("ch1.plant", "ch1.luenberger_poles", "ch1.e0"),
+        ),
+        FigureSpec(
+            "fig1_4",
+            "Figure 1.4 regenerated: Utkin observer error trajectory e2 against e1 for the same plant "
+            "(eig(A11 + L1 A21) = -1, M = 2) from e(0) = (1, 1): e1 reaches 0 at t_s (dot) and stays, e2 then "
+            "decays as exp(-(t - t_s)); the last panel shows e1 near t_s for the implicit scheme and for forward "
+            "Euler at the same step (chattering).",
+            ("ch1.fig14_e1_finite_time", "ch1.fig14_e2_asymptotic", "ch1.fig14_origin", "ch1.fig14_oscillatory"),
+            ("ch1.plant", "ch1.utkin_gains", "ch1.e0"),
+        ),
     ]
     findings = [
         "**Figure 1.4 cannot be oscillatory in sliding.** With two states and one measurement, Utkin's sliding motion "
@@ -403,6 +472,12 @@ def run() -> ChapterResult:
         "gain. Oscillation can only come from the reaching phase or from a fixed-step simulation that chatters "
         "(claim `ch1.fig14_oscillatory`).",
     ]
-    return ChapterResult("ch1", "Chapter 1: Luenberger and sliding-mode error trajectories (Figs. 1.3, 1.4)",
-                         {**rc13, **rc14}, ASSUMPTIONS, figures, findings,
-                         data=dict(fig1_3=d13, fig1_4=d14, luenberger=lu, utkin=ut))
+    return ChapterResult(
+        "ch1",
+        "Chapter 1: Luenberger and sliding-mode error trajectories (Figs. 1.3, 1.4)",
+        {**rc13, **rc14},
+        ASSUMPTIONS,
+        figures,
+        findings,
+        data=dict(fig1_3=d13, fig1_4=d14, luenberger=lu, utkin=ut),
+    )

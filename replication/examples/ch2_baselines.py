@@ -8,6 +8,7 @@ theorems by seeded campaigns on random integer systems (decided in exact arithme
 where the data are integers); the sliding-mode statements by the implicit
 (Filippov-consistent) integrator.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -19,15 +20,38 @@ from ..claims import Recomputed
 from ..errors import ObserverDoesNotExist
 from ..formatting import fmt_modes, fmt_num
 from ..observers import luenberger, reduced_order, utkin
-from ..tolerances import (MIN_ORDER, ODE_RTOL, POLE_RTOL, REFERENCE_ATOL, ROUNDING_FLOOR, SAME_VALUE_TOL,
-                          SIM_AGREE, SLIDING_ZERO, VEQ_SLACK)
+from ..tolerances import (
+    MIN_ORDER,
+    ODE_RTOL,
+    POLE_RTOL,
+    REFERENCE_ATOL,
+    ROUNDING_FLOOR,
+    SAME_VALUE_TOL,
+    SIM_AGREE,
+    SLIDING_ZERO,
+    VEQ_SLACK,
+)
 from . import _baseline_derivations as der
 from ._common import Assumption, campaign_line
 
-__all__ = ["MIN_ORDER", "ASSUMPTIONS", "random_plant", "random_poles", "exact_observable", "observability_index",
-           "derivation_claim", "placement_campaign", "lemma_campaign", "index_campaign", "reduced_order_run",
-           "utkin_check", "utkin_campaign", "utkin_observer_vs_error", "ch2_baseline_recomputed",
-           "ch2_baseline_findings"]
+__all__ = [
+    "MIN_ORDER",
+    "ASSUMPTIONS",
+    "random_plant",
+    "random_poles",
+    "exact_observable",
+    "observability_index",
+    "derivation_claim",
+    "placement_campaign",
+    "lemma_campaign",
+    "index_campaign",
+    "reduced_order_run",
+    "utkin_check",
+    "utkin_campaign",
+    "utkin_observer_vs_error",
+    "ch2_baseline_recomputed",
+    "ch2_baseline_findings",
+]
 
 
 #: seed and sizes of the campaigns (deterministic report)
@@ -39,16 +63,22 @@ LEMMA_COUNT, PLACEMENT_COUNT, INDEX_COUNT, UTKIN_COUNT = 300, 80, 200, 12
 UTKIN_T_END, UTKIN_H = 5.0, 1e-3
 
 ASSUMPTIONS = [
-    Assumption("ch2.campaigns", f"Seeded campaigns (seed {CAMPAIGN_SEED}) on random integer systems with entries in "
-               "[-2, 2] and about half of them zero: n = 2..5, outputs 1..n-1.",
-               "Zero entries are frequent so that observability fails often enough to test both directions of each "
-               "statement; integer data let the ranks be decided exactly as well."),
-    Assumption("ch2.utkin_gain", f"Utkin campaign: {UTKIN_COUNT} random observable systems (n = 2..4, l = 1..2), "
-               "poles of A11 + L1 A21 drawn in [-3, -0.5], initial mismatch of unit norm, "
-               "M = 5 (1 + ||A||)(1 + ||L1||), horizon 5 s, step 1 ms.",
-               "The thesis gives no system, gain or initial condition; M follows a fixed rule (no per-system tuning), "
-               "and whether it satisfies the reaching condition M > |A21 xbar1 + A22 ybar| along each run is measured, "
-               "not assumed."),
+    Assumption(
+        "ch2.campaigns",
+        f"Seeded campaigns (seed {CAMPAIGN_SEED}) on random integer systems with entries in "
+        "[-2, 2] and about half of them zero: n = 2..5, outputs 1..n-1.",
+        "Zero entries are frequent so that observability fails often enough to test both directions of each "
+        "statement; integer data let the ranks be decided exactly as well.",
+    ),
+    Assumption(
+        "ch2.utkin_gain",
+        f"Utkin campaign: {UTKIN_COUNT} random observable systems (n = 2..4, l = 1..2), "
+        "poles of A11 + L1 A21 drawn in [-3, -0.5], initial mismatch of unit norm, "
+        "M = 5 (1 + ||A||)(1 + ||L1||), horizon 5 s, step 1 ms.",
+        "The thesis gives no system, gain or initial condition; M follows a fixed rule (no per-system tuning), "
+        "and whether it satisfies the reaching condition M > |A21 xbar1 + A22 ybar| along each run is measured, "
+        "not assumed.",
+    ),
 ]
 
 
@@ -68,6 +98,7 @@ def random_plant(rng, n: int, p: int, q: int = 1, zero_p: float = 0.5):
     -------
     A, B, C : ndarray
     """
+
     def ints(shape):
         a = rng.integers(-2, 3, size=shape).astype(float)
         a[rng.random(shape) < zero_p] = 0.0
@@ -100,7 +131,7 @@ def random_poles(rng, k: int) -> list[complex]:
                 out += [complex(re, im), complex(re, -im)]
             else:
                 out.append(complex(re, 0.0))
-        if min((abs(a - b) for i, a in enumerate(out) for b in out[i + 1:]), default=1.0) > 0.3:
+        if min((abs(a - b) for i, a in enumerate(out) for b in out[i + 1 :]), default=1.0) > 0.3:
             return out
 
 
@@ -162,10 +193,14 @@ def derivation_claim(d: der.Derivation, depends_on=()) -> Recomputed:
     fixed = bool(d.corrected_holds)
     # holds after correction: value True with the correction (-> ERRATUM "holds only after
     # correction"); a correction that does not verify either keeps the counterexample
-    return Recomputed(fixed, display=f"does not hold as printed; {'holds' if fixed else 'FAILS'} as corrected: "
-                                     + d.checked,
-                      correction=d.correction, counterexample=None if fixed else why, note=why if fixed else None,
-                      depends_on=tuple(depends_on))
+    return Recomputed(
+        fixed,
+        display=f"does not hold as printed; {'holds' if fixed else 'FAILS'} as corrected: " + d.checked,
+        correction=d.correction,
+        counterexample=None if fixed else why,
+        note=why if fixed else None,
+        depends_on=tuple(depends_on),
+    )
 
 
 # ------------------------------------------------------------------ campaigns
@@ -216,12 +251,18 @@ def placement_campaign(rng, count: int, make_pair) -> dict:
                 ok = luenberger._spectrum_distance(obs.achieved_poles, req) <= POLE_RTOL
             except ObserverDoesNotExist:
                 ok = False
-            (bad.append((Ap, Cp, "observable pair not placed")) if not ok else tally.__setitem__(
-                "observable, placed", tally["observable, placed"] + 1))
+            (
+                bad.append((Ap, Cp, "observable pair not placed"))
+                if not ok
+                else tally.__setitem__("observable, placed", tally["observable, placed"] + 1)
+            )
         else:
             ok = _fixed_modes_stay(Ap, Cp, rng)
-            (bad.append((Ap, Cp, "an unobservable mode moved")) if not ok else tally.__setitem__(
-                "unobservable, modes fixed", tally["unobservable, modes fixed"] + 1))
+            (
+                bad.append((Ap, Cp, "an unobservable mode moved"))
+                if not ok
+                else tally.__setitem__("unobservable, modes fixed", tally["unobservable, modes fixed"] + 1)
+            )
     return dict(tally=tally, bad=bad)
 
 
@@ -331,8 +372,12 @@ def reduced_order_run(rng) -> dict:
     t = np.linspace(0.0, 5.0, 501)
     run = reduced_order.simulate(obs, A, B, [1.0, -1.0, 0.5, 2.0], [0.0, 0.0], t, np.sin(t)[:, None])
     pred = luenberger.linear_flow(obs.F, t, run.e[0])
-    return dict(dev=float(np.max(np.abs(run.e - pred))), e0=float(np.linalg.norm(run.e[0])),
-                eT=float(np.linalg.norm(run.e[-1])), poles=obs.achieved_poles)
+    return dict(
+        dev=float(np.max(np.abs(run.e - pred))),
+        e0=float(np.linalg.norm(run.e[0])),
+        eT=float(np.linalg.norm(run.e[-1])),
+        poles=obs.achieved_poles,
+    )
 
 
 # ------------------------------------------------------------------ Utkin
@@ -375,8 +420,9 @@ def _sliding_run(obs: utkin.UtkinObserver, X0, t_end: float, h: float) -> dict:
     out["reduction_dev"] = float(np.max(np.abs(x1 - pred)) / max(np.max(np.abs(x1)), 1e-300))
     late = sim.t > ts + 2 * h
     rate = float(np.max(np.abs(sim.x[late][:, :k] @ (obs.A21 @ S).T))) if late.any() else 0.0
-    out["veq_dev"] = float(np.max(np.abs(obs.M * sim.sigma[late] - obs.equivalent_control(sim.x[late][:, :k])),
-                                  initial=0.0))
+    out["veq_dev"] = float(
+        np.max(np.abs(obs.M * sim.sigma[late] - obs.equivalent_control(sim.x[late][:, :k])), initial=0.0)
+    )
     out["veq_bound"] = VEQ_SLACK * 0.5 * h * rate + 1e-12 * obs.M
     Ti = np.linalg.inv(obs.T)  # the plant in its original coordinates, for an independent design
     ro = reduced_order.design(Ti @ obs.Abar @ obs.T, None, obs.K @ obs.T, poles=list(obs.achieved_poles))
@@ -415,7 +461,9 @@ def utkin_check(obs: utkin.UtkinObserver, X0, t_end=UTKIN_T_END, h=UTKIN_H) -> d
         return a
     b = _sliding_run(obs, X0, t_end, h / 2)
     a["reduction_dev_half"] = b.get("reduction_dev", float("nan"))
-    a["order"] = float(np.log2(a["reduction_dev"] / b["reduction_dev"])) if b.get("reduction_dev", 0) > 0 else float("inf")
+    a["order"] = (
+        float(np.log2(a["reduction_dev"] / b["reduction_dev"])) if b.get("reduction_dev", 0) > 0 else float("inf")
+    )
     a["converges"] = bool(b.get("reached") and (a["order"] >= MIN_ORDER or b["reduction_dev"] <= ROUNDING_FLOOR))
     return a
 
@@ -464,16 +512,33 @@ def utkin_observer_vs_error(rng) -> dict:
         if exact_observable(A, C)[0] == 3:
             break
     probe = utkin.design(A, B, C, M=1.0, poles=[-1.0, -2.0])
-    obs = utkin.design(A, B, C, M=5.0 * (1 + np.linalg.norm(A, 2)) * (1 + np.linalg.norm(probe.L1, 2)), poles=[-1.0, -2.0])
+    obs = utkin.design(
+        A, B, C, M=5.0 * (1 + np.linalg.norm(A, 2)) * (1 + np.linalg.norm(probe.L1, 2)), poles=[-1.0, -2.0]
+    )
     x0, t_end = np.array([1.0, -0.5, 0.25]), 3.0
-    plant = scipy.integrate.solve_ivp(lambda t, x: A @ x + B[:, 0] * np.sin(t), (0, t_end), x0, method="DOP853",
-                                      rtol=ODE_RTOL, atol=REFERENCE_ATOL, dense_output=True)
+    plant = scipy.integrate.solve_ivp(
+        lambda t, x: A @ x + B[:, 0] * np.sin(t),
+        (0, t_end),
+        x0,
+        method="DOP853",
+        rtol=ODE_RTOL,
+        atol=REFERENCE_ATOL,
+        dense_output=True,
+    )
     xbar_plant = lambda ts: (obs.T @ plant.sol(ts)).T  # [x1; y] of the plant
     X0 = xbar_plant(np.array([0.0]))[0] + np.array([0.3, -0.2, 0.1])  # observer starts off by a fixed mismatch
     k = obs.A11.shape[0]
-    run = utkin.simulate_observer(obs, lambda t: C @ plant.sol(t), lambda t: np.array([np.sin(t)]), X0[:k], X0[k:],
-                                  t_end, 1e-3, y_many=lambda ts: plant.sol(ts).T @ C.T,
-                                  u_many=lambda ts: np.sin(ts)[:, None])
+    run = utkin.simulate_observer(
+        obs,
+        lambda t: C @ plant.sol(t),
+        lambda t: np.array([np.sin(t)]),
+        X0[:k],
+        X0[k:],
+        t_end,
+        1e-3,
+        y_many=lambda ts: plant.sol(ts).T @ C.T,
+        u_many=lambda ts: np.sin(ts)[:, None],
+    )
     err = utkin.simulate_error(obs, [0.3, -0.2], [0.1], t_end, 1e-3)
     mism = run.x - xbar_plant(run.t)
     n_common = min(len(run.t), len(err.t))
@@ -501,99 +566,137 @@ def _luenberger_claims(rng) -> dict:
         "ch2.luenberger_2_5": derivation_claim(der.luenberger_2_5()),
         "ch2.luenberger_2_6": derivation_claim(der.luenberger_2_6()),
         "ch2.luenberger_arbitrary_poles": _theorem(
-            not b, f"single-output (a', A), n = 2..4: {campaign_line(camp['tally'])}",
+            not b,
+            f"single-output (a', A), n = 2..4: {campaign_line(camp['tally'])}",
             counterexample=f"A = {_fmt(b[0][0])}, a' = {_fmt(b[0][1])} ({b[0][2]})" if b else None,
             note="Holds for observable (a', A) (the text leaves the hypothesis implicit); for unobservable pairs the "
-                 "unobservable modes are eigenvalues of A - b a' for every b (checked for 3 random b each)."),
+            "unobservable modes are eigenvalues of A - b a' for every b (checked for 3 random b each).",
+        ),
         "ch2.obs_matrix_2_7": derivation_claim(der.obs_matrix_2_7()),
         "ch2.obs_index_bound": _theorem(
-            not idx["bad"], f"v - 1 <= n - p on all {idx['count']} observable random systems (p = rank C outputs; "
-                            f"max (v - 1) - (n - p) = {idx['worst']}, equality in {idx['equal']})",
+            not idx["bad"],
+            f"v - 1 <= n - p on all {idx['count']} observable random systems (p = rank C outputs; "
+            f"max (v - 1) - (n - p) = {idx['worst']}, equality in {idx['equal']})",
             counterexample=f"A = {_fmt(idx['bad'][0][0])}, C = {_fmt(idx['bad'][0][1])}" if idx["bad"] else None,
             note="Read with m = number of outputs, as in the order n - m of the reduced-order observer it is compared "
-                 "with (§2.2.5). With the notation of (2.8)-(2.9) that follows (u in R^m, y in R^p) it must read "
-                 "v - 1 <= n - p: the chain A = [0 1 0; 0 0 1; 0 0 0], C = [1 0 0] with m = 2 inputs has "
-                 "v - 1 = 2 > n - m = 1."),
+            "with (§2.2.5). With the notation of (2.8)-(2.9) that follows (u in R^m, y in R^p) it must read "
+            "v - 1 <= n - p: the chain A = [0 1 0; 0 0 1; 0 0 0], C = [1 0 0] with m = 2 inputs has "
+            "v - 1 = 2 > n - m = 1.",
+        ),
     }
 
 
 def _reduced_claims(rng) -> dict:
-    out = {f"ch2.{name}": derivation_claim(getattr(der, name)()) for name in
-           ("ro_2_46_text", "ro_2_47", "ro_2_48", "ro_2_49", "ro_2_50", "ro_2_51", "ro_2_52", "ro_2_53", "ro_2_54")}
+    out = {
+        f"ch2.{name}": derivation_claim(getattr(der, name)())
+        for name in (
+            "ro_2_46_text",
+            "ro_2_47",
+            "ro_2_48",
+            "ro_2_49",
+            "ro_2_50",
+            "ro_2_51",
+            "ro_2_52",
+            "ro_2_53",
+            "ro_2_54",
+        )
+    }
     d55, run = der.ro_2_55(), reduced_order_run(rng)
     out["ch2.ro_2_55"] = Recomputed(
         d55.holds_as_printed and run["dev"] < SIM_AGREE,
         display=f"holds as printed: {d55.checked} Simulation (n = 4, m = 2, u = sin t, eig F = "
-                f"{fmt_modes(run['poles'])}): max |e(t) - exp(F t) e(0)| = {run['dev']:.1e} over 5 s "
-                f"(||e(0)|| = {fmt_num(run['e0'], 3)}, ||e(5)|| = {run['eT']:.1e}).", depends_on=("ch2.campaigns",))
+        f"{fmt_modes(run['poles'])}): max |e(t) - exp(F t) e(0)| = {run['dev']:.1e} over 5 s "
+        f"(||e(0)|| = {fmt_num(run['e0'], 3)}, ||e(5)|| = {run['eT']:.1e}).",
+        depends_on=("ch2.campaigns",),
+    )
     lem = lemma_campaign(rng, LEMMA_COUNT)
     out["ch2.ro_lemma"] = _theorem(
-        not lem["lemma_bad"], f"{LEMMA_COUNT} random (A, C = [I_m 0]), exact ranks: {campaign_line(lem['tally'])}; "
-                              f"lemma violations {len(lem['lemma_bad'])}, converse violations {len(lem['converse_bad'])}; "
-                              f"float and exact decisions disagree in {lem['float_disagree']}",
+        not lem["lemma_bad"],
+        f"{LEMMA_COUNT} random (A, C = [I_m 0]), exact ranks: {campaign_line(lem['tally'])}; "
+        f"lemma violations {len(lem['lemma_bad'])}, converse violations {len(lem['converse_bad'])}; "
+        f"float and exact decisions disagree in {lem['float_disagree']}",
         counterexample=f"A = {_fmt(lem['lemma_bad'][0])}" if lem["lemma_bad"] else None,
         note="The converse also holds (no violation): with C = [I 0], [sI - A; C] v = 0 iff v = (0, w) with "
-             "(sI - A22) w = 0 and A12 w = 0, so the unobservable modes of (C, A) and (A12, A22) coincide.")
+        "(sI - A22) w = 0 and A12 w = 0, so the unobservable modes of (C, A) and (A12, A22) coincide.",
+    )
     camp = placement_campaign(rng, PLACEMENT_COUNT, _reduced_pair)
     b = camp["bad"]
     out["ch2.ro_arbitrary_placement"] = _theorem(
-        not b, f"(A12, A22) from random plants with C = [I_m 0], n = 2..5: {campaign_line(camp['tally'])}",
+        not b,
+        f"(A12, A22) from random plants with C = [I_m 0], n = 2..5: {campaign_line(camp['tally'])}",
         counterexample=f"A22 = {_fmt(b[0][0])}, A12 = {_fmt(b[0][1])} ({b[0][2]})" if b else None,
         note="Observability of (A12, A22) is what lets eig(A22 - L A12) be placed arbitrarily; for e -> 0 alone, "
-             "detectability suffices (A12 = 0, A22 = -1: not observable, yet F = -1 for every L).")
+        "detectability suffices (A12 = 0, A22 = -1: not observable, yet F = -1 for every L).",
+    )
     return out
 
 
 def _utkin_claims(rng) -> dict:
-    out = {f"ch2.{name}": derivation_claim(getattr(der, name)()) for name in
-           ("utkin_2_60", "utkin_2_62", "utkin_2_64", "utkin_2_65_66", "utkin_2_67_68")}
+    out = {
+        f"ch2.{name}": derivation_claim(getattr(der, name)())
+        for name in ("utkin_2_60", "utkin_2_62", "utkin_2_64", "utkin_2_65_66", "utkin_2_67_68")
+    }
     d, sim = der.utkin_2_70_72(), utkin_observer_vs_error(rng)
     out["ch2.utkin_2_70_72"] = Recomputed(
         d.holds_as_printed and sim["dev"] < SIM_AGREE,
         display=f"holds as printed (in output coordinates): {d.checked} Simulation (n = 3, l = 1, u = sin t): the "
-                f"observer (2.67)-(2.69) on the plant minus the plant gives the solution of (2.70)-(2.72) from the same "
-                f"mismatch to {sim['dev']:.1e}; reaching at t = {fmt_num(sim['ts_obs'])} s vs {fmt_num(sim['ts_err'])} s.",
-        depends_on=("ch2.campaigns",))
+        f"observer (2.67)-(2.69) on the plant minus the plant gives the solution of (2.70)-(2.72) from the same "
+        f"mismatch to {sim['dev']:.1e}; reaching at t = {fmt_num(sim['ts_obs'])} s vs {fmt_num(sim['ts_err'])} s.",
+        depends_on=("ch2.campaigns",),
+    )
     rows = utkin_campaign(rng, UTKIN_COUNT)["rows"]
     met = [r for r in rows if r["condition"]]
     failed = [r for r in met if not r["reached"] or r["ybar_after"] > SLIDING_ZERO]
     ok_rows = [r for r in met if r not in failed]
     worst = lambda key: max((r[key] for r in ok_rows), default=float("nan"))
-    desc = (f"{len(met)} of {len(rows)} random systems met the reaching condition M > |A21 xbar1 + A22 ybar| along "
-            f"the run; {len(ok_rows)} of them reached ybar = 0 (t_s in [{fmt_num(min((r['ts'] for r in ok_rows), default=np.nan), 3)}, "
-            f"{fmt_num(max((r['ts'] for r in ok_rows), default=np.nan), 3)}] s) and stayed (max |ybar| after t_s "
-            f"{worst('ybar_after'):.1e}); the coefficient of v in (2.71) is -I. Integrator note: at the arrival "
-            f"instant of the last surface (l = 2) an already-sliding component is off its surface by up to "
-            f"{worst('ybar_event'):.1e} (held selection over the partial step), back to 0 at the next grid point")
+    desc = (
+        f"{len(met)} of {len(rows)} random systems met the reaching condition M > |A21 xbar1 + A22 ybar| along "
+        f"the run; {len(ok_rows)} of them reached ybar = 0 (t_s in [{fmt_num(min((r['ts'] for r in ok_rows), default=np.nan), 3)}, "
+        f"{fmt_num(max((r['ts'] for r in ok_rows), default=np.nan), 3)}] s) and stayed (max |ybar| after t_s "
+        f"{worst('ybar_after'):.1e}); the coefficient of v in (2.71) is -I. Integrator note: at the arrival "
+        f"instant of the last surface (l = 2) an already-sliding component is off its surface by up to "
+        f"{worst('ybar_event'):.1e} (held selection over the partial step), back to 0 at the next grid point"
+    )
     out["ch2.utkin_sliding_condition"] = Recomputed(
-        bool(ok_rows) and not failed, display=desc, depends_on=("ch2.utkin_gain",),
-        counterexample=f"n = {failed[0]['n']}, l = {failed[0]['l']}, M = {fmt_num(failed[0]['M'])}" if failed else None)
+        bool(ok_rows) and not failed,
+        display=desc,
+        depends_on=("ch2.utkin_gain",),
+        counterexample=f"n = {failed[0]['n']}, l = {failed[0]['l']}, M = {fmt_num(failed[0]['M'])}" if failed else None,
+    )
     d73 = der.utkin_2_73()
     veq_ok = all(r["veq_dev"] <= r["veq_bound"] for r in ok_rows)
     out["ch2.utkin_2_73"] = Recomputed(
         d73.holds_as_printed and veq_ok,
         display=f"holds as printed: {d73.checked} Simulation: |M sigma_k - A21 xbar1(t_k)| <= "
-                f"{VEQ_SLACK:g} (h/2) max|A21 (A11 + L1 A21) xbar1| on every run "
-                f"(largest ratio {max(r['veq_dev'] / r['veq_bound'] for r in ok_rows):.2f}).",
-        depends_on=("ch2.utkin_gain",))
+        f"{VEQ_SLACK:g} (h/2) max|A21 (A11 + L1 A21) xbar1| on every run "
+        f"(largest ratio {max(r['veq_dev'] / r['veq_bound'] for r in ok_rows):.2f}).",
+        depends_on=("ch2.utkin_gain",),
+    )
     d74 = der.utkin_2_74()
     orders = [r["order"] for r in ok_rows]
     out["ch2.utkin_2_74"] = Recomputed(
         d74.holds_as_printed and bool(ok_rows) and all(r["converges"] for r in ok_rows),
         display=f"holds as printed: {d74.checked} Simulation, from t0 = t_s + 2h on: max |xbar1(t) - exp((A11 + L1 A21)"
-                f"(t - t0)) xbar1(t0)| / max|xbar1| = {worst('reduction_dev'):.1e} at h = {UTKIN_H:g} s (worst of "
-                f"{len(ok_rows)} runs), and it shrinks with h at observed order {min(orders):.2f} to {max(orders):.2f} "
-                f"(h -> h/2): the discrete sliding motion converges to (2.74).", depends_on=("ch2.utkin_gain",))
+        f"(t - t0)) xbar1(t0)| / max|xbar1| = {worst('reduction_dev'):.1e} at h = {UTKIN_H:g} s (worst of "
+        f"{len(ok_rows)} runs), and it shrinks with h at observed order {min(orders):.2f} to {max(orders):.2f} "
+        f"(h -> h/2): the discrete sliding motion converges to (2.74).",
+        depends_on=("ch2.utkin_gain",),
+    )
     out["ch2.utkin_equiv_reduced"] = Recomputed(
         bool(ok_rows) and worst("ro_F_dev") <= SAME_VALUE_TOL and all(r["converges"] for r in ok_rows),
         display=f"A11 + L1 A21 equals F = A22 - L A12 of the reduced-order observer designed independently (from the "
-                f"original coordinates) for the same poles, to {worst('ro_F_dev'):.1e} relative; §2.2.5's blocks are the "
-                f"Utkin blocks renamed and L = -L1. In sliding, -xbar1(t) follows that observer's error from the same "
-                f"start to {worst('ro_traj_dev'):.1e} (relative, the O(h^2) of the integrator).",
-        depends_on=("ch2.utkin_gain",))
-    out["ch2.utkin_kalman"] = Recomputed(None, note=(
-        "Needs a noise model (process and measurement covariances) and a rule for extracting v_eq from the switching "
-        "signal (a low-pass filter), none of which the thesis gives; the statement cites [33] without conditions."))
+        f"original coordinates) for the same poles, to {worst('ro_F_dev'):.1e} relative; §2.2.5's blocks are the "
+        f"Utkin blocks renamed and L = -L1. In sliding, -xbar1(t) follows that observer's error from the same "
+        f"start to {worst('ro_traj_dev'):.1e} (relative, the O(h^2) of the integrator).",
+        depends_on=("ch2.utkin_gain",),
+    )
+    out["ch2.utkin_kalman"] = Recomputed(
+        None,
+        note=(
+            "Needs a noise model (process and measurement covariances) and a rule for extracting v_eq from the switching "
+            "signal (a low-pass filter), none of which the thesis gives; the statement cites [33] without conditions."
+        ),
+    )
     return out
 
 

@@ -9,6 +9,7 @@ B = [0; 0; 1], C = [I2 0] and z = x3 (unmeasured).  With P = L − E C = [−e1 
 J2 = −e1 + 3 e2 + N e2 and 0 = −e2 − 1 − N: for every N there is a one-parameter family
 e2 = −(1 + N), e1 free — any pole can be placed, and the design must land in that family.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,19 +24,31 @@ from ..systems import LinearSystem
 from ._common import Assumption, campaign_line
 from ._iff import TheoremConditions, theorem_record
 
-__all__ = ["EXAMPLE", "POLE", "ASSUMPTIONS", "example_system", "hand_family_residual", "example_claims",
-           "lemma_campaign", "lemma_claims", "closed_loop_claim"]
+__all__ = [
+    "EXAMPLE",
+    "POLE",
+    "ASSUMPTIONS",
+    "example_system",
+    "hand_family_residual",
+    "example_claims",
+    "lemma_campaign",
+    "lemma_claims",
+    "closed_loop_claim",
+]
 
 EXAMPLE = dict(A=[[-2, 1, 0], [1, -3, 1], [0, 0, -1]], B=[[0], [0], [1]], C=[[1, 0, 0], [0, 1, 0]], L=[[0, 0, 1]])
 POLE = -3.0
 SEED, COUNT = 2008, 150
 
 ASSUMPTIONS = [
-    Assumption("ch2.darouach_example", "Darouach's design is checked on x' = A x + B u, A = [-2 1 0; 1 -3 1; 0 0 -1], "
-               "B = [0; 0; 1], C = [I2 0], z = x3, with N = -3 requested.",
-               "The paper's numerical example could not be retrieved (searched; see the README of the suite); this "
-               "third-order system has an unmeasured functional and observers that can be derived by hand (module "
-               "docstring), so the design can be checked against a known answer."),
+    Assumption(
+        "ch2.darouach_example",
+        "Darouach's design is checked on x' = A x + B u, A = [-2 1 0; 1 -3 1; 0 0 -1], "
+        "B = [0; 0; 1], C = [I2 0], z = x3, with N = -3 requested.",
+        "The paper's numerical example could not be retrieved (searched; see the README of the suite); this "
+        "third-order system has an unmeasured functional and observers that can be derived by hand (module "
+        "docstring), so the design can be checked against a known answer.",
+    ),
 ]
 
 
@@ -79,11 +92,15 @@ def example_claims() -> dict[str, Recomputed]:
     d = darouach.design(s, poles=[POLE])
     fam = hand_family_residual(d)
     ok = bool(d.verification.ok and fam < 1e-12 and abs(d.N[0, 0] - POLE) < 1e-12)
-    return {"ch2.darouach_example": Recomputed(
-        ok, depends_on=("ch2.darouach_example",),
-        display=f"N = {fmt_matrix(d.N)}, E = {fmt_matrix(d.E)}, J = {fmt_matrix(d.J)}, H = {fmt_matrix(d.H)}; distance "
-                f"from the hand-derived family {fam:.1e}; Theorem 2 residuals "
-                + ", ".join(f"{k} {v:.1e}" for k, v in d.residuals().items()))}
+    return {
+        "ch2.darouach_example": Recomputed(
+            ok,
+            depends_on=("ch2.darouach_example",),
+            display=f"N = {fmt_matrix(d.N)}, E = {fmt_matrix(d.E)}, J = {fmt_matrix(d.J)}, H = {fmt_matrix(d.H)}; distance "
+            f"from the hand-derived family {fam:.1e}; Theorem 2 residuals "
+            + ", ".join(f"{k} {v:.1e}" for k, v in d.residuals().items()),
+        )
+    }
 
 
 def lemma_campaign(seed: int = SEED, count: int = COUNT) -> dict:
@@ -122,12 +139,17 @@ def lemma_claims(camp: dict) -> dict[str, Recomputed]:
     """The three Lemma 1 claims from one campaign."""
     t, b = camp["tally"], camp["bad"]
     out = {}
-    for cid, key, what in (("ch2.darouach_2_36_solvable", "solv", "(2.36), (2.41) and the direct solution agree"),
-                           ("ch2.darouach_2_37_detectable", "det", "given (2.36), (2.37) agrees with detectability of (F, G)"),
-                           ("ch2.darouach_lemma1", "iff", "(2.36) and (2.37) hold exactly when a Hurwitz N exists (direct, p = 1)")):
+    for cid, key, what in (
+        ("ch2.darouach_2_36_solvable", "solv", "(2.36), (2.41) and the direct solution agree"),
+        ("ch2.darouach_2_37_detectable", "det", "given (2.36), (2.37) agrees with detectability of (F, G)"),
+        ("ch2.darouach_lemma1", "iff", "(2.36) and (2.37) hold exactly when a Hurwitz N exists (direct, p = 1)"),
+    ):
         fails = b[key]
-        out[cid] = Recomputed(not fails, display=f"{what}: {len(fails)} disagreement(s) on {t['systems']} random systems "
-                                                  f"({campaign_line(t)})", counterexample=_fmt(fails[0]) if fails else None)
+        out[cid] = Recomputed(
+            not fails,
+            display=f"{what}: {len(fails)} disagreement(s) on {t['systems']} random systems ({campaign_line(t)})",
+            counterexample=_fmt(fails[0]) if fails else None,
+        )
     return out
 
 
@@ -147,8 +169,11 @@ def closed_loop_claim() -> Recomputed:
     cl = np.sort_complex(np.linalg.eigvals(np.vstack([top, bottom])))
     want = np.sort_complex(np.concatenate([np.linalg.eigvals(A + B @ L), np.linalg.eigvals(d.N)]))
     ok = bool(np.max(np.abs(cl - want)) < 1e-9)
-    return Recomputed(ok, display=f"closed-loop eigenvalues {', '.join(fmt_num(z.real) for z in cl)}; "
-                                  f"eig(A + BL) ∪ eig(N) = {', '.join(fmt_num(z.real) for z in want)}",
-                      depends_on=("ch2.darouach_example",),
-                      note="(2.31) holds with u = +(D w + E y) = ẑ; the printed (2.26) writes u = −(D w + E y), "
-                           "which does not lead to (2.27) (derivation claim ch2.proof.closed_loop).")
+    return Recomputed(
+        ok,
+        display=f"closed-loop eigenvalues {', '.join(fmt_num(z.real) for z in cl)}; "
+        f"eig(A + BL) ∪ eig(N) = {', '.join(fmt_num(z.real) for z in want)}",
+        depends_on=("ch2.darouach_example",),
+        note="(2.31) holds with u = +(D w + E y) = ẑ; the printed (2.26) writes u = −(D w + E y), "
+        "which does not lead to (2.27) (derivation claim ch2.proof.closed_loop).",
+    )

@@ -5,6 +5,7 @@ observer (2.46)–(2.55) and Utkin's sliding-mode observer (2.60)–(2.74).
 The baselines' claims come from :mod:`replication.examples.ch2_baselines`, Darouach's from
 :mod:`replication.examples.ch2_darouach`; this module only assembles the chapter.
 """
+
 from __future__ import annotations
 
 from . import ch2_baselines, ch2_darouach
@@ -24,6 +25,11 @@ def run() -> ChapterResult:
     rc.update(ch2_darouach.example_claims())
     rc.update(ch2_darouach.lemma_claims(ch2_darouach.lemma_campaign()))
     rc["ch2.closed_loop_2_31"] = ch2_darouach.closed_loop_claim()
-    return ChapterResult("ch2", "Chapter 2: observers review", rc,
-                         list(ch2_baselines.ASSUMPTIONS) + ch2_darouach.ASSUMPTIONS, [],
-                         ch2_baselines.ch2_baseline_findings())
+    return ChapterResult(
+        "ch2",
+        "Chapter 2: observers review",
+        rc,
+        list(ch2_baselines.ASSUMPTIONS) + ch2_darouach.ASSUMPTIONS,
+        [],
+        ch2_baselines.ch2_baseline_findings(),
+    )

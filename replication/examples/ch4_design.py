@@ -13,6 +13,7 @@ Z2 of pole placement).  Where a printed value disagrees, the evidence is of two 
   J = K + N E, P D = 0, P A − N P − J C = 0) evaluated with the printed values, against
   the first-order rounding allowance of their printed digits (:func:`consistency`).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,8 +26,17 @@ from ..systems import UnknownInputSystem
 from ..tolerances import FIT_RANK_RTOL, FIT_STRUCTURAL
 from ._common import matrix_claim
 
-__all__ = ["printed", "half_units", "system", "design", "theorem1_system", "attainability_evidence", "consistency", "design_claims",
-           "consistency_claims"]
+__all__ = [
+    "printed",
+    "half_units",
+    "system",
+    "design",
+    "theorem1_system",
+    "attainability_evidence",
+    "consistency",
+    "design_claims",
+    "consistency_claims",
+]
 
 CH = "ch4"
 #: the pole chosen for N22 in §4.4.4 and the sliding gain of §4.4.5 (choices of the thesis)
@@ -115,8 +125,10 @@ def theorem1_system(sys_: UnknownInputSystem):
     eqs, shapes = direct.unknown_input_equations(sys_)
     p = sys_.p
     shapes = {**shapes, "P": (p, sys_.n), "H": (p, sys_.B.shape[1])}
-    eqs = list(eqs) + [([("E", sys_.C), ("P", np.eye(sys_.n))], sys_.L),
-                       ([("E", sys_.C @ sys_.B), ("H", np.eye(sys_.B.shape[1]))], sys_.L @ sys_.B)]
+    eqs = list(eqs) + [
+        ([("E", sys_.C), ("P", np.eye(sys_.n))], sys_.L),
+        ([("E", sys_.C @ sys_.B), ("H", np.eye(sys_.B.shape[1]))], sys_.L @ sys_.B),
+    ]
     return eqs, shapes
 
 
@@ -137,15 +149,19 @@ def attainability_evidence(sys_: UnknownInputSystem, name: str) -> tuple[dict, s
         The residual (the excess) by its label, and the sentence for the evidence.
     """
     eqs, shapes = theorem1_system(sys_)
-    rho, allow = direct.fixed_residual_certificate(sys_.p, eqs, shapes, {name: printed(name)},
-                                                   {name: half_units(name)})
+    rho, allow = direct.fixed_residual_certificate(sys_.p, eqs, shapes, {name: printed(name)}, {name: half_units(name)})
     excess = max(rho - allow, 0.0)
-    text = (f"With the printed {name} held fixed, Theorem 1's equations (4.17), (4.19), (4.24), (4.25) for the printed "
-            f"system leave a least-squares residual {rho:.3g} (2-norm) that no rounding of the printed digits of {name} "
-            f"can remove beyond {allow:.2g}: "
-            + ("no observer for the printed system has this matrix, whatever Z1, Z2 and the generalized inverses."
-               if excess > 0 else "the printed value is attainable within its rounding (it may belong to a solution "
-                                  "with other free choices)."))
+    text = (
+        f"With the printed {name} held fixed, Theorem 1's equations (4.17), (4.19), (4.24), (4.25) for the printed "
+        f"system leave a least-squares residual {rho:.3g} (2-norm) that no rounding of the printed digits of {name} "
+        f"can remove beyond {allow:.2g}: "
+        + (
+            "no observer for the printed system has this matrix, whatever Z1, Z2 and the generalized inverses."
+            if excess > 0
+            else "the printed value is attainable within its rounding (it may belong to a solution "
+            "with other free choices)."
+        )
+    )
     return {f"(4.17)-(4.25) with the printed {name}": excess}, text
 
 
@@ -180,8 +196,10 @@ def consistency(relation, names: tuple[str, ...]) -> tuple[float, float]:
             if h[idx] == 0:
                 continue
             up, dn = dict(vals), dict(vals)
-            up[k] = vals[k].copy(); up[k][idx] += h[idx]
-            dn[k] = vals[k].copy(); dn[k][idx] -= h[idx]
+            up[k] = vals[k].copy()
+            up[k][idx] += h[idx]
+            dn[k] = vals[k].copy()
+            dn[k][idx] -= h[idx]
             allow += np.abs(np.asarray(relation(**up)) - np.asarray(relation(**dn))) / 2
     excess = np.maximum(np.abs(R0) - allow, 0.0)
     return float(np.max(np.abs(R0))), float(np.max(excess))
@@ -212,14 +230,16 @@ def consistency_claims(des) -> dict[str, Recomputed]:
     dict[str, Recomputed]
         Claim id -> its recomputed value.
     """
-    ours = {"ch4.consistent_N22": lambda d: d.N_blocks[1:, 1:] - (d.F22 - d.Z2 @ d.G2),
-            "ch4.consistent_N21": lambda d: d.N_blocks[1:, :1] - (d.F21 - d.Z2 @ d.G1),
-            "ch4.consistent_N1": lambda d: d.N_blocks[:1] - np.hstack([d.F11, d.F12]),
-            "ch4.consistent_P": lambda d: d.P - (d.system.L - d.E @ d.system.C),
-            "ch4.consistent_H": lambda d: d.H - d.P @ d.system.B,
-            "ch4.consistent_J": lambda d: d.J - (d.K + d.N @ d.E),
-            "ch4.consistent_PD": lambda d: d.P @ d.system.D,
-            "ch4.consistent_4_17": lambda d: d.P @ d.system.A - d.N @ d.P - d.J @ d.system.C}
+    ours = {
+        "ch4.consistent_N22": lambda d: d.N_blocks[1:, 1:] - (d.F22 - d.Z2 @ d.G2),
+        "ch4.consistent_N21": lambda d: d.N_blocks[1:, :1] - (d.F21 - d.Z2 @ d.G1),
+        "ch4.consistent_N1": lambda d: d.N_blocks[:1] - np.hstack([d.F11, d.F12]),
+        "ch4.consistent_P": lambda d: d.P - (d.system.L - d.E @ d.system.C),
+        "ch4.consistent_H": lambda d: d.H - d.P @ d.system.B,
+        "ch4.consistent_J": lambda d: d.J - (d.K + d.N @ d.E),
+        "ch4.consistent_PD": lambda d: d.P @ d.system.D,
+        "ch4.consistent_4_17": lambda d: d.P @ d.system.A - d.N @ d.P - d.J @ d.system.C,
+    }
     from .ch4_intervals import relation_excludes_zero
 
     out = {}
@@ -228,18 +248,32 @@ def consistency_claims(des) -> dict[str, Recomputed]:
         box = relation_excludes_zero(rel, names)
         own = float(np.max(np.abs(ours[cid](des))))
         agree = (excess > 0) == box["inconsistent"]
-        note = None if excess == 0 and agree else ("The printed values violate the relation by more than their "
-                                                   "rounding allows." if agree else
-                                                   "The first-order allowance and the interval evaluation disagree, "
-                                                   "so the printed values are not shown inconsistent.")
+        note = (
+            None
+            if excess == 0 and agree
+            else (
+                "The printed values violate the relation by more than their rounding allows."
+                if agree
+                else "The first-order allowance and the interval evaluation disagree, "
+                "so the printed values are not shown inconsistent."
+            )
+        )
         out[cid] = Recomputed(
-            excess == 0.0, display=f"max |residual| {fmt_num(size, 3)} with the printed values; beyond their rounding: "
-                                   f"{fmt_num(excess, 3)} (recomputed design: {own:.1e})",
-            residual_printed={cid: excess if agree else 0.0}, residual_recomputed={cid: own}, note=note,
-            checked_by=(f"first-order rounding allowance of the printed digits (consistency): excess {fmt_num(excess, 3)}",
-                        f"interval arithmetic over the printed digits (mpmath.iv, ch4_intervals): "
-                        f"{len(box['entries'])} residual entr{'y' if len(box['entries']) == 1 else 'ies'} exclude 0, by up "
-                        f"to {fmt_num(box['worst'], 3)}") if excess > 0 or box["inconsistent"] else ())
+            excess == 0.0,
+            display=f"max |residual| {fmt_num(size, 3)} with the printed values; beyond their rounding: "
+            f"{fmt_num(excess, 3)} (recomputed design: {own:.1e})",
+            residual_printed={cid: excess if agree else 0.0},
+            residual_recomputed={cid: own},
+            note=note,
+            checked_by=(
+                f"first-order rounding allowance of the printed digits (consistency): excess {fmt_num(excess, 3)}",
+                f"interval arithmetic over the printed digits (mpmath.iv, ch4_intervals): "
+                f"{len(box['entries'])} residual entr{'y' if len(box['entries']) == 1 else 'ies'} exclude 0, by up "
+                f"to {fmt_num(box['worst'], 3)}",
+            )
+            if excess > 0 or box["inconsistent"]
+            else (),
+        )
     return out
 
 
@@ -276,32 +310,42 @@ def design_claims(sys_, des) -> dict[str, Recomputed]:
         rc[f"ch4.{k}"] = _with_attainability(sys_, "N", matrix_claim(blk, depends_on=("ch4.pinv",)), k)
     for k in ("E", "K", "P", "H"):
         rc[f"ch4.{k}"] = _with_attainability(sys_, k, matrix_claim(des.matrices[k], depends_on=("ch4.pinv",)), k)
-    rc["ch4.J"] = matrix_claim(des.J, depends_on=("ch4.pinv",),
-                               note="J = K + N E is bilinear in the unknowns; see ch4.consistent_J and ch4.consistent_4_17.")
+    rc["ch4.J"] = matrix_claim(
+        des.J,
+        depends_on=("ch4.pinv",),
+        note="J = K + N E is bilinear in the unknowns; see ch4.consistent_J and ch4.consistent_4_17.",
+    )
     rc["ch4.one_current"] = one_current_claim(sys_, des)
     return rc
 
 
 def _intermediate_note(k: str) -> str:
-    return (f"{k} is an intermediate quantity of the parametrization (it depends on the generalized inverses), so "
-            "no Theorem 1 equation can show the printed value wrong; the printed intermediate quantities reproduce "
-            "from another model than the printed A, B, D (ch4.finding.printed_model).")
+    return (
+        f"{k} is an intermediate quantity of the parametrization (it depends on the generalized inverses), so "
+        "no Theorem 1 equation can show the printed value wrong; the printed intermediate quantities reproduce "
+        "from another model than the printed A, B, D (ch4.finding.printed_model)."
+    )
 
 
 def _with_attainability(sys_, name: str, rc: Recomputed, shown: str) -> Recomputed:
     res, text = attainability_evidence(sys_, name)
     if name in ("E", "P", "H") and shown == name:
         res, rc.checked_by = _second_row_check(name, res)
-        rc.choices = ChoiceCheck("Z1, Z2 and the generalised inverses", "the attainability certificate solves Theorem "
-                                 "1's equations over all of them, and the second row is fixed whatever they are",
-                                 analytic=True)
+        rc.choices = ChoiceCheck(
+            "Z1, Z2 and the generalised inverses",
+            "the attainability certificate solves Theorem "
+            "1's equations over all of them, and the second row is fixed whatever they are",
+            analytic=True,
+        )
     rc.residual_printed = res
     rc.residual_recomputed = {k: 0.0 for k in res}  # the recomputed design satisfies (4.17), (4.19) (verified)
     rc.evidence = text if shown == name else f"For N as a whole: {text}"
     attainable = all(v == 0.0 for v in res.values())
     if rc.note is None and attainable:
-        rc.note = (f"The printed {name} is attainable within its rounding (evidence): the difference can come from the "
-                   "free choices (Z2, the generalized inverses), so it is not shown wrong.")
+        rc.note = (
+            f"The printed {name} is attainable within its rounding (evidence): the difference can come from the "
+            "free choices (Z2, the generalized inverses), so it is not shown wrong."
+        )
     if shown != name:
         rc.residual_printed = None  # a block alone is not tested; the note says what the whole N shows
         rc.note = "A block of N: what the printed N as a whole shows is in ch4.N."
@@ -320,10 +364,12 @@ def _second_row_check(name: str, res: dict) -> tuple[dict, tuple[str, ...]]:
     if excess == 0:
         return res, ()
     lo, hi = sr["closed"][0]
-    return res, (f"least-squares attainability certificate of Theorem 1's equations with the printed {name} fixed "
-                 f"(replication.direct): residual beyond rounding {fmt_num(excess, 3)}",
-                 f"closed form of its second row from the printed A, D and N22 ((4.17) third column, (4.19)), in interval "
-                 f"arithmetic: {name}[2,1] in [{fmt_num(lo, 5)}, {fmt_num(hi, 5)}], printed {fmt_num(sr['printed'][0][0], 6)}")
+    return res, (
+        f"least-squares attainability certificate of Theorem 1's equations with the printed {name} fixed "
+        f"(replication.direct): residual beyond rounding {fmt_num(excess, 3)}",
+        f"closed form of its second row from the printed A, D and N22 ((4.17) third column, (4.19)), in interval "
+        f"arithmetic: {name}[2,1] in [{fmt_num(lo, 5)}, {fmt_num(hi, 5)}], printed {fmt_num(sr['printed'][0][0], 6)}",
+    )
 
 
 def one_current_claim(sys_, des) -> Recomputed:
@@ -333,13 +379,21 @@ def one_current_claim(sys_, des) -> Recomputed:
     eqs, shapes = direct.unknown_input_equations(sys_)
     eqs = list(eqs) + [([("E", e1)], np.zeros((sys_.p, 1))), ([("K", e1)], np.zeros((sys_.p, 1)))]
     sol = direct.solve_direct(sys_.p, eqs, shapes, des.r_tilde)
-    return Recomputed(bool(sol.solvable), residual_printed={"(4.17), (4.19) with E e1 = K e1 = 0": sol.residual},
-                      residual_recomputed={"(4.17), (4.19) with E e1 = K e1 = 0": 0.0},
-                      display=("a solution with E e1 = K e1 = 0 exists" if sol.solvable else
-                               f"no solution ignores i_d (least-squares residual {sol.residual:.2g} with E e1 = K e1 = 0); "
-                               f"the design's J = {fmt_matrix(des.J, 4)} and E = {fmt_matrix(des.E, 4)} use both currents"),
-                      note=None if sol.solvable else "The sliding surface uses only i_q, but the observer's input "
-                           "terms J y and E y need i_d as well, because the unknown input enters i_d through n_d = 0.0001.")
+    return Recomputed(
+        bool(sol.solvable),
+        residual_printed={"(4.17), (4.19) with E e1 = K e1 = 0": sol.residual},
+        residual_recomputed={"(4.17), (4.19) with E e1 = K e1 = 0": 0.0},
+        display=(
+            "a solution with E e1 = K e1 = 0 exists"
+            if sol.solvable
+            else f"no solution ignores i_d (least-squares residual {sol.residual:.2g} with E e1 = K e1 = 0); "
+            f"the design's J = {fmt_matrix(des.J, 4)} and E = {fmt_matrix(des.E, 4)} use both currents"
+        ),
+        note=None
+        if sol.solvable
+        else "The sliding surface uses only i_q, but the observer's input "
+        "terms J y and E y need i_d as well, because the unknown input enters i_d through n_d = 0.0001.",
+    )
 
 
 # ------------------------------------------------- what the printed quantities come from
@@ -377,8 +431,10 @@ def _fit_errors(theta, target: dict) -> dict:
     their last printed digit (``target``: group → (printed, half-units); entries printed as exact
     integers must match to FIT_STRUCTURAL)."""
     q = _fit_quantities(theta)
-    return {k: ((np.asarray(q[k], dtype=float).reshape(v.shape) - v) / np.where(h > 0, h, FIT_STRUCTURAL)).ravel()
-            for k, (v, h) in target.items()}
+    return {
+        k: ((np.asarray(q[k], dtype=float).reshape(v.shape) - v) / np.where(h > 0, h, FIT_STRUCTURAL)).ravel()
+        for k, (v, h) in target.items()
+    }
 
 
 def fit_start() -> np.ndarray:
@@ -434,9 +490,15 @@ def printed_model_fit() -> dict:
     printed_t = [t43[k] for k in ("Rs", "Ld", "Lq", "psim", "Jm", "Bm")] + [float(printed("D")[2, 0])]
     m = fit_model(theta)
     abd = {k: float(np.max(np.abs(m[k] - printed(k))) / np.max(np.abs(printed(k)))) for k in ("A", "B", "D")}
-    return dict(theta=dict(zip(FIT_PARAMS, theta)), worst=worst, reproduces=bool(max(worst.values()) <= 1.0),
-                entries=sum(v.size for v in err.values()), rank=int(np.sum(sv > sv[0] * FIT_RANK_RTOL)),
-                condition=float(sv[0] / sv[-1]), table43=dict(zip(FIT_PARAMS, zip(theta, printed_t))), ABD=abd,
-                model=m, nfev=int(sol.nfev))
-
-
+    return dict(
+        theta=dict(zip(FIT_PARAMS, theta)),
+        worst=worst,
+        reproduces=bool(max(worst.values()) <= 1.0),
+        entries=sum(v.size for v in err.values()),
+        rank=int(np.sum(sv > sv[0] * FIT_RANK_RTOL)),
+        condition=float(sv[0] / sv[-1]),
+        table43=dict(zip(FIT_PARAMS, zip(theta, printed_t))),
+        ABD=abd,
+        model=m,
+        nfev=int(sol.nfev),
+    )

@@ -15,6 +15,7 @@ E22 = (A22 − N22)/A12 and (4.19) gives E21 = (D2 − E22 D1)/D0, so P2 = [−E
 H2 = P2 B.  Evaluated on the printed A, B, D (and the printed N22 = −0.15) as intervals, they
 are a closed-form second computation of the attainability of the printed E, P, H.
 """
+
 from __future__ import annotations
 
 from decimal import Decimal
@@ -128,8 +129,12 @@ def second_row_intervals() -> dict:
     for k, closed in rows.items():
         pr = printed_box(k)[1, :2]
         disjoint = [float(c.b) < float(p.a) or float(p.b) < float(c.a) for c, p in zip(closed, pr)]
-        out[k] = dict(closed=[(float(c.a), float(c.b)) for c in closed], printed=[(float(p.a), float(p.b)) for p in pr],
-                      disjoint=disjoint, unattainable=any(disjoint))
+        out[k] = dict(
+            closed=[(float(c.a), float(c.b)) for c in closed],
+            printed=[(float(p.a), float(p.b)) for p in pr],
+            disjoint=disjoint,
+            unattainable=any(disjoint),
+        )
     return out
 
 
@@ -145,13 +150,21 @@ def table43_intervals() -> dict:
     iv = _iv()
     t = {k: _interval(v, False) for k, v in ((k, _table43_token(k)) for k in ("Rs", "Ld", "Lq", "psim"))}
     A, B = printed_box("A"), printed_box("B")
-    pairs = {"B[0,0] = 1/L_d": (1 / t["Ld"], B[0, 0]), "B[1,1] = 1/L_q": (1 / t["Lq"], B[1, 1]),
-             "A[0,0] = -R_s/L_d": (-t["Rs"] / t["Ld"], A[0, 0]), "A[1,1] = -R_s/L_q": (-t["Rs"] / t["Lq"], A[1, 1]),
-             "A[1,2] = -psi_m/L_q": (-t["psim"] / t["Lq"], A[1, 2])}
+    pairs = {
+        "B[0,0] = 1/L_d": (1 / t["Ld"], B[0, 0]),
+        "B[1,1] = 1/L_q": (1 / t["Lq"], B[1, 1]),
+        "A[0,0] = -R_s/L_d": (-t["Rs"] / t["Ld"], A[0, 0]),
+        "A[1,1] = -R_s/L_q": (-t["Rs"] / t["Lq"], A[1, 1]),
+        "A[1,2] = -psi_m/L_q": (-t["psim"] / t["Lq"], A[1, 2]),
+    }
     out = {}
     for k, (c, p) in pairs.items():
         c, p = iv.mpf(c), iv.mpf(p)
-        out[k] = ((float(c.a), float(c.b)), (float(p.a), float(p.b)), float(c.b) < float(p.a) or float(p.b) < float(c.a))
+        out[k] = (
+            (float(c.a), float(c.b)),
+            (float(p.a), float(p.b)),
+            float(c.b) < float(p.a) or float(p.b) < float(c.a),
+        )
     return out
 
 

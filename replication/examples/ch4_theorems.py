@@ -6,6 +6,7 @@ Independent oracles: ``replication.direct`` solves Theorem 1's equations (4.17),
 by Kronecker vectorization, using none of Σ, Ψ or the rank conditions; for p − r̃ = 1 it
 decides the existence of a Hurwitz N22 directly.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -19,8 +20,8 @@ from ..families import FAMILIES
 from ..formatting import fmt_matrix
 from ..observers import unknown_input
 from ..observers.partition import partition_L
-from ..tolerances import DIRECT_RTOL
 from ..systems import UnknownInputSystem
+from ..tolerances import DIRECT_RTOL
 from ._common import campaign_line
 from ._iff import TheoremConditions
 
@@ -122,9 +123,14 @@ def theorem_claims(camp: dict) -> dict[str, Recomputed]:
     out = _theorem_claims(t, b, line)
     spec = unknown_input.SPEC
     for cid, cond, what, key in (
-            ("ch4.thm3_iff", spec.thesis_labels[Role.DETECTABILITY], None, "thm3_any"),
-            ("ch4.n22_iff_detectable", spec.deciding_labels[Role.DETECTABILITY], "the detectability of (F22, G2)",
-             "n22_any")):
+        ("ch4.thm3_iff", spec.thesis_labels[Role.DETECTABILITY], None, "thm3_any"),
+        (
+            "ch4.n22_iff_detectable",
+            spec.deciding_labels[Role.DETECTABILITY],
+            "the detectability of (F22, G2)",
+            "n22_any",
+        ),
+    ):
         out[cid] = Recomputed.by_reading({N22_SOME: out[cid], N22_ANY: _literal_n22(b[key], cond, t, what or cond)})
     return out
 
@@ -137,13 +143,17 @@ def _literal_n22(witnesses, cond: str, tally, what: str) -> Recomputed:
         return Recomputed(True, display=f"no system where {what} holds has a solution with a non-Hurwitz N22")
     s, n22 = min(witnesses, key=lambda w: (w[0].n, w[0].p))
     return Recomputed(
-        False, display=f"{len(witnesses)} of {tally['systems']} random systems: {what} holds (given (4.45)) and a "
-                       f"solution of (4.17), (4.19) has N22 = {n22:.3g} ≥ 0",
+        False,
+        display=f"{len(witnesses)} of {tally['systems']} random systems: {what} holds (given (4.45)) and a "
+        f"solution of (4.17), (4.19) has N22 = {n22:.3g} ≥ 0",
         counterexample=f"{_fmt(s)}: {what} holds, yet the solution of (4.17), (4.19) with N22 = {n22:.3g} (another Z2 "
-                       "in (4.43b)) is not Hurwitz: N22 is a function of the free Z2",
-        checked_by=(f"{cond} decided on Σ (replication.observers.unknown_input.conditions)",
-                    "direct vectorized solve of (4.17), (4.19) (replication.direct): the affine family of N22"),
-        witness={"A": s.A, "B": s.B, "C": s.C, "D": s.D, "L": s.L, "condition": cond, "n22": n22})
+        "in (4.43b)) is not Hurwitz: N22 is a function of the free Z2",
+        checked_by=(
+            f"{cond} decided on Σ (replication.observers.unknown_input.conditions)",
+            "direct vectorized solve of (4.17), (4.19) (replication.direct): the affine family of N22",
+        ),
+        witness={"A": s.A, "B": s.B, "C": s.C, "D": s.D, "L": s.L, "condition": cond, "n22": n22},
+    )
 
 
 def _theorem_claims(t, b, line) -> dict[str, Recomputed]:
@@ -158,9 +168,12 @@ def _theorem_claims(t, b, line) -> dict[str, Recomputed]:
     out = {}
     for cid, (key, what) in spec.items():
         fails = b[key]
-        out[cid] = Recomputed(not fails, display=f"{what}: {len(fails)} disagreement(s) on {t['systems']} random "
-                                                  f"systems ({line})", counterexample=_fmt(fails[0]) if fails else None,
-                              note=None if not fails else f"{len(fails)} counterexample(s) among {t['systems']}.")
+        out[cid] = Recomputed(
+            not fails,
+            display=f"{what}: {len(fails)} disagreement(s) on {t['systems']} random systems ({line})",
+            counterexample=_fmt(fails[0]) if fails else None,
+            note=None if not fails else f"{len(fails)} counterexample(s) among {t['systems']}.",
+        )
     return out
 
 
@@ -206,16 +219,21 @@ def special_case_claims(seed: int = SEED) -> dict[str, Recomputed]:
     out = {"ch4.matching_4_51": _special(bad51, len(sys_d) - undecided, "(4.45) with L2 = L = I agrees with (4.51)")}
     smallest = sorted(bad52, key=lambda s: (s.n, s.B.shape[1]))
     out["ch4.observability_4_52"] = Recomputed(
-        not bad52, display=f"given (4.51) and rank D = q, on {tried52} of {len(sys_d)} random systems ({undecided} "
-                           f"not decided reliably): (4.48) with L2 = I agrees with (4.52) as printed ('= n + m') on "
-                           f"{tried52 - len(bad52)}, with n + q on {tried52 - len(bad52q)}",
+        not bad52,
+        display=f"given (4.51) and rank D = q, on {tried52} of {len(sys_d)} random systems ({undecided} "
+        f"not decided reliably): (4.48) with L2 = I agrees with (4.52) as printed ('= n + m') on "
+        f"{tried52 - len(bad52)}, with n + q on {tried52 - len(bad52q)}",
         counterexample=_fmt(smallest[0]) + f" (m = {smallest[0].B.shape[1]} known inputs, q = {smallest[0].q})"
-        if smallest else None,
-        correction=None if bad52q else "(4.52) reads Rank [sI - A, D; C, 0] = n + q (q unknown inputs, D of full "
-                                         "column rank as in [25], [65]), not n + m",
+        if smallest
+        else None,
+        correction=None
+        if bad52q
+        else "(4.52) reads Rank [sI - A, D; C, 0] = n + q (q unknown inputs, D of full "
+        "column rank as in [25], [65]), not n + m",
         note="As printed the target rank n + m counts the known inputs; the condition holds with n + q for D of full "
-             "column rank, which Chapter 4 does not assume (with rank D < q the normal rank is at most n + rank D, "
-             "so '= n + q' fails although an observer may exist).")
+        "column rank, which Chapter 4 does not assume (with rank D < q the normal rank is at most n + rank D, "
+        "so '= n + q' fails although an observer may exist).",
+    )
     out["ch4.utkin_reduction"] = utkin_reduction_claim(rng)
     return out
 
@@ -226,16 +244,22 @@ def _decision(c):
 
 
 def _special(bad, total, what) -> Recomputed:
-    return Recomputed(not bad, display=f"{what}: {len(bad)} disagreement(s) on {total} random systems with L = I",
-                      counterexample=_fmt(bad[0]) if bad else None)
+    return Recomputed(
+        not bad,
+        display=f"{what}: {len(bad)} disagreement(s) on {total} random systems with L = I",
+        counterexample=_fmt(bad[0]) if bad else None,
+    )
 
 
 def utkin_reduction_claim(rng) -> Recomputed:
     """L = I, D = 0, C = [I 0], (C, A) detectable: Theorems 2 and 3 hold, and the attainable
     N22 are those of the reduced-order (Utkin in sliding mode) observer A22 − K A12: the
     same fixed modes, the rest placeable."""
-    systems = [s for s in _special_systems(rng, with_D=False, count=80)
-               if linalg.detectability(s.A, s.C).detectable and s.r < s.n]
+    systems = [
+        s
+        for s in _special_systems(rng, with_D=False, count=80)
+        if linalg.detectability(s.A, s.C).detectable and s.r < s.n
+    ]
     bad = []
     for s in systems:
         named = TheoremConditions.of(unknown_input.SPEC, s)
@@ -245,9 +269,13 @@ def utkin_reduction_claim(rng) -> Recomputed:
         pl = linalg.place_output_injection(s.A[r:, r:], s.A[:r, r:])
         if d is None or not _same_modes(d.fixed_modes, pl.fixed_modes):
             bad.append(s)
-    return Recomputed(not bad, display=f"{len(systems) - len(bad)} of {len(systems)} random systems (L = I, D = 0, "
-                                       "C = [I 0], (C, A) detectable): both theorems hold and N22's fixed modes equal "
-                                       "those of A22 - K A12", counterexample=_fmt(bad[0]) if bad else None)
+    return Recomputed(
+        not bad,
+        display=f"{len(systems) - len(bad)} of {len(systems)} random systems (L = I, D = 0, "
+        "C = [I 0], (C, A) detectable): both theorems hold and N22's fixed modes equal "
+        "those of A22 - K A12",
+        counterexample=_fmt(bad[0]) if bad else None,
+    )
 
 
 def _same_modes(a, b) -> bool:
@@ -263,17 +291,28 @@ def model_claims() -> dict[str, Recomputed]:
     e453 = [-Rs / Ld * i_d + w * Lq / Ld * i_q + u_d / Ld, -Rs / Lq * i_q + w * Ld / Lq * i_d - w * psi / Lq + u_q / Lq]
     e454 = [-Rs / Ld * i_d + Lq / Ld * w * i_q + u_d / Ld, -Ld / Lq * w * i_d - Rs / Lq * i_q - psi / Lq * w + u_q / Lq]
     diff = [sp.simplify(a - b) for a, b in zip(e453, e454)]
-    out = {"ch4.eq_4_54_from_4_53": Recomputed(
-        all(x == 0 for x in diff), display=f"(4.54a) - (4.53a) = {diff[0]}, (4.54b) - (4.53b) = {diff[1]}",
-        counterexample=None if all(x == 0 for x in diff) else "(4.53b) carries +ω L_d i_d/L_q, (4.54b) -(L_d/L_q) ω i_d",
-        note="The ω i_d term changes sign between (4.53b) and (4.54b) (the standard model has the minus sign of (4.54b)).")}
-    dec = [sp.simplify(e454[0].subs(u_d, ud1 - Lq * w * i_q) - (-Rs / Ld * i_d + ud1 / Ld)),
-           sp.simplify(e454[1].subs(u_q, uq1 + Ld * w * i_d) - (-Rs / Lq * i_q - psi / Lq * w + uq1 / Lq))]
-    out["ch4.decoupling_4_55"] = Recomputed(all(x == 0 for x in dec),
-                                            display=f"(4.54) with (4.55) minus (4.56a,b): {dec[0]}, {dec[1]}")
+    out = {
+        "ch4.eq_4_54_from_4_53": Recomputed(
+            all(x == 0 for x in diff),
+            display=f"(4.54a) - (4.53a) = {diff[0]}, (4.54b) - (4.53b) = {diff[1]}",
+            counterexample=None
+            if all(x == 0 for x in diff)
+            else "(4.53b) carries +ω L_d i_d/L_q, (4.54b) -(L_d/L_q) ω i_d",
+            note="The ω i_d term changes sign between (4.53b) and (4.54b) (the standard model has the minus sign of (4.54b)).",
+        )
+    }
+    dec = [
+        sp.simplify(e454[0].subs(u_d, ud1 - Lq * w * i_q) - (-Rs / Ld * i_d + ud1 / Ld)),
+        sp.simplify(e454[1].subs(u_q, uq1 + Ld * w * i_d) - (-Rs / Lq * i_q - psi / Lq * w + uq1 / Lq)),
+    ]
+    out["ch4.decoupling_4_55"] = Recomputed(
+        all(x == 0 for x in dec), display=f"(4.54) with (4.55) minus (4.56a,b): {dec[0]}, {dec[1]}"
+    )
     Tm = sp.Rational(3, 2) * n_p * psi * i_q
     w_dot = -B / J * w + Tm / J - Tl / J
     row3 = [sp.simplify(w_dot.diff(v)) for v in (i_d, i_q, w)]
     ok = row3 == [0, sp.Rational(3, 2) * n_p * psi / J, -B / J] and sp.simplify(w_dot.diff(Tl) + 1 / J) == 0
-    out["ch4.eq_4_57a_from_4_56"] = Recomputed(ok, display=f"third row of (4.57a) from (4.56c,d): {row3}, T_l: {w_dot.diff(Tl)}")
+    out["ch4.eq_4_57a_from_4_56"] = Recomputed(
+        ok, display=f"third row of (4.57a) from (4.56c,d): {row3}, T_l: {w_dot.diff(Tl)}"
+    )
     return out

@@ -6,6 +6,7 @@ so it is evaluated after those chapters (:data:`SOURCES`); it is shown with them
 counted.  The two statements about the observers' structure are checked on the designs of
 §3.4 and §6.4, the description of Chapter 6's special cases on its claims registry.
 """
+
 from __future__ import annotations
 
 import re
@@ -30,8 +31,10 @@ def structure_claims() -> dict[str, Recomputed]:
     dict[str, Recomputed]
         Claim id -> its recomputed value.
     """
-    designs = {"§3.4": (ch3_neutral.system(), ch3_neutral.thesis_design()),
-               "§6.4": (ch6_seventh_order.system(), ch6_seventh_order.thesis_design())}
+    designs = {
+        "§3.4": (ch3_neutral.system(), ch3_neutral.thesis_design()),
+        "§6.4": (ch6_seventh_order.system(), ch6_seventh_order.thesis_design()),
+    }
     orders = {k: (d.N.shape, s.p, s.n) for k, (s, d) in designs.items()}
     inputs = {k: [name for name, _ in d.spec.input_channels] for k, (_, d) in designs.items()}
     square_p = all(shape == (p, p) for shape, p, _ in orders.values())
@@ -41,11 +44,13 @@ def structure_claims() -> dict[str, Recomputed]:
         "ch7.ch3_low_order": Recomputed(
             bool(ch3_p <= ch3_n and no_derivative),
             display=f"§3.4: observer order p = {ch3_p} (the dimension of z) with n = {ch3_n}, so no reduction on the "
-                    f"example itself; inputs {', '.join(inputs['§3.4'])} (no derivative of y)",
-            note="The order is that of the functional, p ≤ n; on the thesis' example p = n."),
+            f"example itself; inputs {', '.join(inputs['§3.4'])} (no derivative of y)",
+            note="The order is that of the functional, p ≤ n; on the thesis' example p = n.",
+        ),
         "ch7.order_equals_p": Recomputed(
-            bool(square_p), display="; ".join(f"{k}: N is {shape[0]}×{shape[1]}, p = {p}"
-                                              for k, (shape, p, _) in orders.items())),
+            bool(square_p),
+            display="; ".join(f"{k}: N is {shape[0]}×{shape[1]}, p = {p}" for k, (shape, p, _) in orders.items()),
+        ),
         "ch7.ch6_special_cases": special_cases_claim(),
     }
 
@@ -55,9 +60,12 @@ def special_cases_claim() -> Recomputed:
     in Chapter 6's claims (each with its corollary, judged there)."""
     cases = sorted({m for c in load("ch6") for m in re.findall(r"Special Case (\d+)", c.where)})
     claims_of = {k: [c.id for c in load("ch6") if f"Special Case {k}" in c.where] for k in cases}
-    return Recomputed(len(cases) == 3, display=f"§6.3 has {len(cases)} special cases: " + "; ".join(
-        f"Special Case {k} ({', '.join(v)})" for k, v in claims_of.items()),
-        note="Whether their conditions are correct is judged by the corollaries themselves, not here.")
+    return Recomputed(
+        len(cases) == 3,
+        display=f"§6.3 has {len(cases)} special cases: "
+        + "; ".join(f"Special Case {k} ({', '.join(v)})" for k, v in claims_of.items()),
+        note="Whether their conditions are correct is judged by the corollaries themselves, not here.",
+    )
 
 
 def run(verdicts: dict) -> ChapterResult:

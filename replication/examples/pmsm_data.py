@@ -31,21 +31,36 @@ Conventions and their sources
 Table 4.1 gives no friction coefficient, so B_m = 0.1256 cannot be derived; only the
 mechanical time constant it implies with J_m, t_b·J_m/B_m, can be computed.
 """
+
 from __future__ import annotations
 
 import itertools
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
 from ..claims import load
 
-__all__ = ["TABLE_4_1_UNITS", "TABLE_4_2_UNITS", "TABLE_4_3_UNITS", "printed_table", "Machine", "Bases",
-           "PerUnit", "machine_from_table_4_1", "bases_from_table_4_2", "bases_from_table_4_1",
-           "per_unit_electrical", "inertia_candidates", "speed_current_coefficient",
-           "mechanical_time_constant", "per_unit_from_table_4_3", "state_space"]
+__all__ = [
+    "TABLE_4_1_UNITS",
+    "TABLE_4_2_UNITS",
+    "TABLE_4_3_UNITS",
+    "printed_table",
+    "Machine",
+    "Bases",
+    "PerUnit",
+    "machine_from_table_4_1",
+    "bases_from_table_4_2",
+    "bases_from_table_4_1",
+    "per_unit_electrical",
+    "inertia_candidates",
+    "speed_current_coefficient",
+    "mechanical_time_constant",
+    "per_unit_from_table_4_3",
+    "state_space",
+]
 
 #: units of the printed entries, keyed as in the claim ids ``ch4.table41_<key>`` etc.
 TABLE_4_1_UNITS = {
@@ -67,7 +82,7 @@ _UNITS = {"41": TABLE_4_1_UNITS, "42": TABLE_4_2_UNITS, "43": TABLE_4_3_UNITS}
 _RPM = 2 * math.pi / 60
 
 
-@lru_cache(maxsize=None)
+@cache
 def _printed_claims() -> dict[str, str]:
     return {c.id: c.printed for c in load("ch4")}
 
@@ -172,8 +187,16 @@ def machine_from_table_4_1(t41: dict | None = None) -> Machine:
     n_p = int(t["poles"]) // 2
     L_s = t["inductance"] * 1e-3 / 2
     psi_m = math.sqrt(2 / 3) * t["emf"] / (n_p * 1000 * _RPM)
-    return Machine(R_s=t["resistance"] / 2, L_d=L_s, L_q=L_s, psi_m=psi_m, n_p=n_p, J=t["inertia"],
-                   rated_speed=n_p * t["rated_speed"] * _RPM, rated_current=math.sqrt(2) * t["rated_current"])
+    return Machine(
+        R_s=t["resistance"] / 2,
+        L_d=L_s,
+        L_q=L_s,
+        psi_m=psi_m,
+        n_p=n_p,
+        J=t["inertia"],
+        rated_speed=n_p * t["rated_speed"] * _RPM,
+        rated_current=math.sqrt(2) * t["rated_current"],
+    )
 
 
 def bases_from_table_4_2(t42: dict | None = None) -> Bases:
@@ -238,8 +261,12 @@ def per_unit_electrical(machine: Machine, bases: Bases) -> dict[str, float]:
     dict
         keys ``Rs, Ld, Lq, psim`` (as in the claim ids ``ch4.table43_<key>``).
     """
-    return {"Rs": machine.R_s / bases.Z, "Ld": machine.L_d / bases.L, "Lq": machine.L_q / bases.L,
-            "psim": machine.psi_m / bases.psi}
+    return {
+        "Rs": machine.R_s / bases.Z,
+        "Ld": machine.L_d / bases.L,
+        "Lq": machine.L_q / bases.L,
+        "psim": machine.psi_m / bases.psi,
+    }
 
 
 def inertia_candidates(machine: Machine, bases: Bases, t41: dict | None = None) -> dict[str, float]:
@@ -270,14 +297,19 @@ def inertia_candidates(machine: Machine, bases: Bases, t41: dict | None = None) 
     t = printed_table("4.1") if t41 is None else t41
     s_rated = math.sqrt(3) * t["rated_voltage"] * t["rated_current"]
     speeds = {"mech": bases.w / machine.n_p, "elec": bases.w}
-    torques = {"n_p*P_b/w_b": machine.n_p * bases.P / bases.w, "psi_b*I_b": bases.psi * bases.I,
-               "n_p*U_b*I_b/w_b": machine.n_p * bases.U * bases.I / bases.w,
-               "S_rated/w_mech": s_rated * machine.n_p / bases.w, "rated": t["rated_torque"]}
+    torques = {
+        "n_p*P_b/w_b": machine.n_p * bases.P / bases.w,
+        "psi_b*I_b": bases.psi * bases.I,
+        "n_p*U_b*I_b/w_b": machine.n_p * bases.U * bases.I / bases.w,
+        "S_rated/w_mech": s_rated * machine.n_p / bases.w,
+        "rated": t["rated_torque"],
+    }
     times = {"pu": bases.t, "s": 1.0}
     inertias = {"rotor": machine.J, "two machines": 2 * machine.J}
     out = {}
-    for (sk, W), (tk, T), (hk, t), (jk, J) in itertools.product(speeds.items(), torques.items(), times.items(),
-                                                                   inertias.items()):
+    for (sk, W), (tk, T), (hk, t), (jk, J) in itertools.product(
+        speeds.items(), torques.items(), times.items(), inertias.items()
+    ):
         out[f"speed={sk}, torque={tk}, time={hk}, inertia={jk}"] = J * W / (T * t)
     return out
 
@@ -300,7 +332,7 @@ def speed_current_coefficient(machine: Machine, bases: Bases, *, literal_4_53d: 
     -------
     float
     """
-    n = machine.n_p if literal_4_53d else machine.n_p ** 2
+    n = machine.n_p if literal_4_53d else machine.n_p**2
     return 1.5 * n * machine.psi_m * bases.I * bases.t / (machine.J * bases.w)
 
 
@@ -360,9 +392,13 @@ def state_space(par: PerUnit, n_d: float = 0.0, n_q: float = 0.0) -> tuple[np.nd
         [n_d; n_q; −1/J_m]
     """
     p = par
-    A = np.array([[-p.R_s / p.L_d, 0.0, 0.0],
-                  [0.0, -p.R_s / p.L_q, -p.psi_m / p.L_q],
-                  [0.0, 1.5 * p.n_p * p.psi_m / p.J_m, -p.B_m / p.J_m]])
+    A = np.array(
+        [
+            [-p.R_s / p.L_d, 0.0, 0.0],
+            [0.0, -p.R_s / p.L_q, -p.psi_m / p.L_q],
+            [0.0, 1.5 * p.n_p * p.psi_m / p.J_m, -p.B_m / p.J_m],
+        ]
+    )
     B = np.array([[1 / p.L_d, 0.0], [0.0, 1 / p.L_q], [0.0, 0.0]])
     D = np.array([[n_d], [n_q], [-1 / p.J_m]])
     return A, B, D

@@ -17,6 +17,7 @@ KIND                      chapter  module
 ``descriptor``            6        :mod:`replication.families.descriptor`
 ========================  =======  ============================================
 """
+
 from __future__ import annotations
 
 from . import darouach, descriptor, lipschitz, neutral, unknown_input
@@ -26,8 +27,9 @@ from .case import Case
 __all__ = ["FAMILIES", "CONSTRUCTIONS", "Case", "Family", "Registry", "family_of"]
 
 #: KIND → family, in thesis order (the order of SPECS); a missing KIND raises KeyError naming the known ones
-FAMILIES: Registry = Registry((f.kind, f) for f in (darouach.FAMILY, neutral.FAMILY, unknown_input.FAMILY,
-                                                   lipschitz.FAMILY, descriptor.FAMILY))
+FAMILIES: Registry = Registry(
+    (f.kind, f) for f in (darouach.FAMILY, neutral.FAMILY, unknown_input.FAMILY, lipschitz.FAMILY, descriptor.FAMILY)
+)
 
 #: every construction of any KIND, the common ones first, then each KIND's own in registry order
 #: (the campaign seeds each draw with the index here: the order is part of CAMPAIGN.json)

@@ -9,6 +9,7 @@ Kronecker vectorisation in :mod:`replication.direct`).  Everything the campaign,
 benchmark and the property tests do per KIND goes through it; none of them reads the
 KIND string.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -143,8 +144,9 @@ class Family:
         except (ValueError, InvalidSystem):
             src.reject()
         expect = "any" if self.lmi else "exists"
-        return Case(self.kind, "planted", pl.system, pl.r_tilde, expect, pl.N22, red, (), pl.system,
-                    dict(shape=d["shape"]))
+        return Case(
+            self.kind, "planted", pl.system, pl.r_tilde, expect, pl.N22, red, (), pl.system, dict(shape=d["shape"])
+        )
 
     def draw(self, src, construction: str) -> Case:
         """A system of the KIND from one of its :attr:`constructions` (before any change of basis).
@@ -167,8 +169,9 @@ class Family:
         """
         build = self.constructions.get(construction)
         if build is None:
-            raise ValueError(f"KIND {self.kind} has no construction {construction!r} "
-                             f"(known: {', '.join(self.constructions)})")
+            raise ValueError(
+                f"KIND {self.kind} has no construction {construction!r} (known: {', '.join(self.constructions)})"
+            )
         return build(src, self, construction)
 
 

@@ -5,12 +5,24 @@ Generator, the campaign) or the hypothesis source of ``tests/strategies.py`` —
 methods ``integer(lo, hi)``, ``matrix(rows, cols)`` and ``reject()``.  Entries are small
 integers, so every drawn system is exact data and a counterexample is readable.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["draw_hurwitz", "output_matrix", "full_rank_rows", "functional_gain", "state_rows", "coefficients",
-           "ode_blocks", "implicit_relation", "draw_unstable_block", "draw_axis_block", "blockdiag"]
+__all__ = [
+    "draw_hurwitz",
+    "output_matrix",
+    "full_rank_rows",
+    "functional_gain",
+    "state_rows",
+    "coefficients",
+    "ode_blocks",
+    "implicit_relation",
+    "draw_unstable_block",
+    "draw_axis_block",
+    "blockdiag",
+]
 
 
 def draw_hurwitz(src, k: int) -> np.ndarray:
@@ -32,11 +44,11 @@ def draw_hurwitz(src, k: int) -> np.ndarray:
     while i < k:
         if i + 1 < k and src.integer(0, 2) == 0:
             a, b, c = -src.integer(1, 2), src.integer(1, 2), src.integer(1, 2)
-            N[i:i + 2, i:i + 2] = [[a, b], [-c, a]]
+            N[i : i + 2, i : i + 2] = [[a, b], [-c, a]]
             i += 2
         else:
             N[i, i] = -src.integer(1, 4)
-            N[i + 1:, i] = 0.0
+            N[i + 1 :, i] = 0.0
             i += 1
     return N
 

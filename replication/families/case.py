@@ -1,4 +1,5 @@
 """A drawn system and what its construction guarantees (:class:`Case`)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field

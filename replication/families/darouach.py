@@ -4,6 +4,7 @@ observer (2.44) by construction, and its oracle ((2.14a), (2.14c) vectorised).
 The construction is Chapter 4's (:mod:`.unknown_input`) with D = 0 and no sliding part
 (r̃ = 0: the whole L is L2, so N = N22).
 """
+
 from __future__ import annotations
 
 import numpy as np

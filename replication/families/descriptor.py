@@ -1,6 +1,7 @@
 """The family of KIND descriptor (Chapter 6): descriptor systems E x' = A x + B u (6.2) with
 the observer (6.3) by construction, and its oracle ((6.16)–(6.18) vectorised).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -55,8 +56,12 @@ def from_blocks(E, C, M, N21, N22, T2, A_rest, B, redundant=None) -> Planted:
     if not (0 <= k <= n and rt >= 0):
         raise ValueError("planted descriptor: need 0 <= p - r~ <= n")
     L = np.vstack([M[:rt] @ C, E[:k] + M[rt:] @ C])
-    A = np.vstack([as_matrix(N21, k, rt) @ L[:rt] + N22 @ L[rt:] + as_matrix(T2, k, C.shape[0]) @ C,
-                   as_matrix(A_rest, n - k, E.shape[1])])
+    A = np.vstack(
+        [
+            as_matrix(N21, k, rt) @ L[:rt] + N22 @ L[rt:] + as_matrix(T2, k, C.shape[0]) @ C,
+            as_matrix(A_rest, n - k, E.shape[1]),
+        ]
+    )
     if redundant is not None:
         g, alpha, beta = (np.asarray(v, dtype=float) for v in redundant)
         if k >= n:
@@ -113,8 +118,9 @@ class DescriptorFamily(Family):
     def planted_blocks(self, src, d, redundant, N22, B, C, Mg, gamma):
         n, N, r, k, rt = d["n"], d["N"], d["r"], d["k"], d["rt"]
         rel = implicit_relation(src, redundant, r, rt + k, rt)
-        return from_blocks(state_rows(src, k, n, N, r), C, Mg, src.matrix(k, rt), N22, src.matrix(k, r),
-                           src.matrix(n - k, N), B, rel)
+        return from_blocks(
+            state_rows(src, k, n, N, r), C, Mg, src.matrix(k, rt), N22, src.matrix(k, r), src.matrix(n - k, N), B, rel
+        )
 
     def sized(self, rng, n, r, p, r_tilde):
         """E of n × (n + max(1, n/4)): the benchmark's rectangular descriptor system."""

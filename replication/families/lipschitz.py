@@ -2,6 +2,7 @@
 the observer (5.2) by construction, its own construction ``lmi-gamma`` (the derived LMI
 fails by construction), and its oracle (the linear part's Theorem 1 equations vectorised).
 """
+
 from __future__ import annotations
 
 import numpy as np

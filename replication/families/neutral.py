@@ -1,6 +1,7 @@
 """The family of KIND neutral (Chapter 3): neutral-delay systems (3.1) with the observer (3.2)
 by construction, and its oracle ((3.16)–(3.19) vectorised).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -50,7 +51,9 @@ def from_blocks(E, C, M, N21, N22, T2, Jd2, A_rest, Ad_rest, F_rest, B, redundan
     if not (0 <= k <= n and rt >= 0):
         raise ValueError("planted neutral: need 0 <= p - r~ <= n")
     L = np.vstack([M[:rt] @ C, E[:k] + M[rt:] @ C])
-    A = np.vstack([as_matrix(N21, k, rt) @ L[:rt] + N22 @ L[rt:] + as_matrix(T2, k, r) @ C, as_matrix(A_rest, n - k, n)])
+    A = np.vstack(
+        [as_matrix(N21, k, rt) @ L[:rt] + N22 @ L[rt:] + as_matrix(T2, k, r) @ C, as_matrix(A_rest, n - k, n)]
+    )
     Ad = np.vstack([as_matrix(Jd2, k, r) @ C, as_matrix(Ad_rest, n - k, n)])
     F = np.vstack([np.zeros((k, n)), as_matrix(F_rest, n - k, n)])
     if redundant is not None:
@@ -91,7 +94,7 @@ def sized(rng: np.random.Generator, n: int, r: int, p: int, r_tilde: int) -> Pla
     b = implicit_observer_blocks(rng, E, r, p, r_tilde)
     C, P2 = b["C"], b["P2"]
     Ad = b["P2_pinv"] @ rng.standard_normal((k, r)) @ C + free_rows(rng, P2, n)
-    F = 0.3 * free_rows(rng, P2, n) / max(1.0, n ** 0.5)
+    F = 0.3 * free_rows(rng, P2, n) / max(1.0, n**0.5)
     B = rng.standard_normal((n, 1))
     return Planted(NeutralSystem.from_matrices(E, b["A"], Ad, F, B, C, b["L"]), r_tilde, b["N22"])
 
@@ -107,9 +110,20 @@ class NeutralFamily(Family):
         n, r, k, rt = d["n"], d["r"], d["k"], d["rt"]
         rel = implicit_relation(src, redundant, r, rt + k, rt)
         E = np.eye(n) if src.integer(0, 1) else state_rows(src, k, n, n, r)
-        return from_blocks(E, C, Mg, src.matrix(k, rt), N22, src.matrix(k, r), src.matrix(k, r), src.matrix(n - k, n),
-                           src.matrix(n - k, n), src.matrix(n - k, n), B,
-                           rel + (src.matrix(1, r)[0],) if redundant else None)
+        return from_blocks(
+            E,
+            C,
+            Mg,
+            src.matrix(k, rt),
+            N22,
+            src.matrix(k, r),
+            src.matrix(k, r),
+            src.matrix(n - k, n),
+            src.matrix(n - k, n),
+            src.matrix(n - k, n),
+            B,
+            rel + (src.matrix(1, r)[0],) if redundant else None,
+        )
 
     def sized(self, rng, n, r, p, r_tilde):
         return sized(rng, n, r, p, r_tilde)

@@ -1,6 +1,7 @@
 """The family of KIND unknown-input (Chapter 4): x' = A x + B u + D v (4.1) with the observer
 (4.4) by construction, and its oracle ((4.17), (4.19) vectorised).
 """
+
 from __future__ import annotations
 
 import numpy as np

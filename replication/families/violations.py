@@ -12,13 +12,14 @@ broken on purpose (the "families" of ``CAMPAIGN.json``).
 A KIND adds its own in :attr:`.base.Family.extra_constructions` (Chapter 5's ``lmi-gamma``).
 Each construction is a function ``(src, family, name) -> Case``.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 from .. import planted
-from .case import Case
 from .blocks import blockdiag, draw_axis_block, draw_unstable_block
+from .case import Case
 
 __all__ = ["NEAR_AXIS_MODES", "COMMON", "planted_case", "hidden_stable", "hidden_input", "hidden_mode"]
 
@@ -60,8 +61,18 @@ def hidden_stable(src, family, name: str, base: Case | None = None) -> Case:
     """
     base = family.draw_planted(src) if base is None else base
     blk = np.array([[-float(src.integer(1, 3))]])
-    return Case(base.kind, name, planted.with_hidden_mode(base.system, blk), base.r_tilde, base.expect,
-                blockdiag(base.planted_N22, blk), base.redundant, (), None, {**base.extra, "mode_block": blk})
+    return Case(
+        base.kind,
+        name,
+        planted.with_hidden_mode(base.system, blk),
+        base.r_tilde,
+        base.expect,
+        blockdiag(base.planted_N22, blk),
+        base.redundant,
+        (),
+        None,
+        {**base.extra, "mode_block": blk},
+    )
 
 
 def hidden_input(src, family, name: str) -> Case:
@@ -78,8 +89,18 @@ def hidden_input(src, family, name: str) -> Case:
     Case
     """
     base = family.draw_planted(src)
-    return Case(base.kind, name, planted.with_hidden_input(base.system), base.r_tilde, "solvability", None,
-                base.redundant, (), None, base.extra)
+    return Case(
+        base.kind,
+        name,
+        planted.with_hidden_input(base.system),
+        base.r_tilde,
+        "solvability",
+        None,
+        base.redundant,
+        (),
+        None,
+        base.extra,
+    )
 
 
 def _unstable(src):
@@ -116,10 +137,26 @@ def hidden_mode(src, family, name: str) -> Case:
     base = family.draw_planted(src)
     blk, expect = _MODE_BLOCKS[name](src)
     N22 = None if base.planted_N22 is None else blockdiag(base.planted_N22, blk)
-    return Case(base.kind, name, planted.with_hidden_mode(base.system, blk), base.r_tilde, expect, N22,
-                base.redundant, (), None, {**base.extra, "mode_block": blk})
+    return Case(
+        base.kind,
+        name,
+        planted.with_hidden_mode(base.system, blk),
+        base.r_tilde,
+        expect,
+        N22,
+        base.redundant,
+        (),
+        None,
+        {**base.extra, "mode_block": blk},
+    )
 
 
 #: the constructions every KIND draws, in the order of the campaign's seeds
-COMMON = {"planted": planted_case, "hidden-stable": hidden_stable, "hidden-input": hidden_input,
-          "hidden-mode": hidden_mode, "axis": hidden_mode, "near-axis": hidden_mode}
+COMMON = {
+    "planted": planted_case,
+    "hidden-stable": hidden_stable,
+    "hidden-input": hidden_input,
+    "hidden-mode": hidden_mode,
+    "axis": hidden_mode,
+    "near-axis": hidden_mode,
+}

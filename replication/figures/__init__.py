@@ -3,6 +3,7 @@
 Each module has ``make(result, out_root, name)`` that draws from a chapter's
 :class:`replication.examples._common.ChapterResult` (no recomputation) and writes a PDF and an SVG (``style.save``).
 """
+
 from __future__ import annotations
 
 import importlib
@@ -48,8 +49,21 @@ REGISTRY = {
 
 
 #: the schematic (block-diagram) figures: drawn from their description, no computation
-SCHEMATICS = ("fig1_1", "fig1_2", "fig1_5", "fig1_6", "fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5", "fig2_9", "fig4_1",
-              "figC_1", "figC_3")
+SCHEMATICS = (
+    "fig1_1",
+    "fig1_2",
+    "fig1_5",
+    "fig1_6",
+    "fig2_1",
+    "fig2_2",
+    "fig2_3",
+    "fig2_4",
+    "fig2_5",
+    "fig2_9",
+    "fig4_1",
+    "figC_1",
+    "figC_3",
+)
 for _name in SCHEMATICS:
     REGISTRY[_name] = ("schematic", f"replication.figures.{_name}")
 

@@ -6,6 +6,7 @@ another type in one line naming the figure, instead of a ``KeyError`` on one of 
 deep in the drawing.  Chapter 1 is the first chapter written this way (the pattern for the
 others, whose figures still read ``ChapterResult.data`` by string keys).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -84,6 +85,7 @@ def figure_data(result, name: str):
     want = CONTRACTS[name]
     got = result.data.get(name)
     if not isinstance(got, want):
-        raise TypeError(f"{name}: chapter {result.chapter}'s data[{name!r}] must be a {want.__name__}, "
-                        f"got {type(got).__name__}")
+        raise TypeError(
+            f"{name}: chapter {result.chapter}'s data[{name!r}] must be a {want.__name__}, got {type(got).__name__}"
+        )
     return got

@@ -1,4 +1,5 @@
 """The plots shared by Figures 3.1 and 6.1 (error equation) and by the full-plant figures."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -40,7 +41,11 @@ def plot_full_simulation(result, out_root, name: str) -> None:
     for j, a in enumerate(ax[:2]):
         a.plot(t, z[:, j], label=f"$z_{j + 1}$")
         a.plot(t, zh[:, j], "--", label=rf"$\hat z_{j + 1}$")
-        a.set(xlabel="t [s]", ylabel=rf"$z_{j + 1}$, $\hat z_{j + 1}$ [-]", title=f"({'ab'[j]}) functional component {j + 1}")
+        a.set(
+            xlabel="t [s]",
+            ylabel=rf"$z_{j + 1}$, $\hat z_{j + 1}$ [-]",
+            title=f"({'ab'[j]}) functional component {j + 1}",
+        )
         a.legend(loc="best")
     ax[2].semilogy(t, np.maximum(np.abs(e[:, 0]), LOG_FLOOR), label=r"$|e_y|$ (0 after $t_s$)")
     ax[2].semilogy(t, np.maximum(np.abs(e[:, 1]), LOG_FLOOR), label=r"$|e_1|$")

@@ -1,4 +1,5 @@
 """Figure 1.2: observer-based state feedback u = F x̂ (§1.1)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,10 +8,12 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Closed-Loop Observer-based Control System"
-NOTE = ("The loop of §1.1: the plant (2.8)-(2.9) driven by u(t); the observer, driven by u(t) and y(t), "
-        "gives x\u0302(t), and the gain F closes the loop with u(t) = F x\u0302(t) in place of the "
-        "unavailable u(t) = F x(t); observer and F together form the feedback compensator (dashed). "
-        "The text gives no equations for this figure, so we drew what it describes.")
+NOTE = (
+    "The loop of §1.1: the plant (2.8)-(2.9) driven by u(t); the observer, driven by u(t) and y(t), "
+    "gives x\u0302(t), and the gain F closes the loop with u(t) = F x\u0302(t) in place of the "
+    "unavailable u(t) = F x(t); observer and F together form the feedback compensator (dashed). "
+    "The text gives no equations for this figure, so we drew what it describes."
+)
 
 
 def make(result, out_root, name: str) -> None:

@@ -1,4 +1,5 @@
 """Figure 1.3: Luenberger observer error trajectory, e2 against e1 (§1.3.1)."""
+
 from __future__ import annotations
 
 from . import style
@@ -31,8 +32,12 @@ def make(result, out_root, name: str) -> None:
     ax[0].plot(e[:, 0], e[:, 1], color="C0")
     ax[0].plot([e[0, 0]], [e[0, 1]], "o", color="C0", ms=4)
     ax[0].plot([0], [0], "+", color="k", ms=8)
-    ax[0].set(xlabel=r"$e_1 = x_1 - \hat x_1$ [-]", ylabel=r"$e_2 = x_2 - \hat x_2$ [-]", aspect="equal",
-              title="(a) error trajectory from $e(0) = (1, 1)$\n(grey: from other $e(0)$)")
+    ax[0].set(
+        xlabel=r"$e_1 = x_1 - \hat x_1$ [-]",
+        ylabel=r"$e_2 = x_2 - \hat x_2$ [-]",
+        aspect="equal",
+        title="(a) error trajectory from $e(0) = (1, 1)$\n(grey: from other $e(0)$)",
+    )
     ax[1].plot(t, e[:, 0], label=r"$e_1(t)$")
     ax[1].plot(t, e[:, 1], color="C1", label=r"$e_2(t)$")
     ax[1].axhline(0, color="k", lw=0.6)

@@ -1,4 +1,5 @@
 """Figure 1.6: the SRM sliding mode observer (1.6)-(1.8) with the error function (A.9)-(A.12)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,11 +8,13 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Block Diagram of the SRM Sliding Mode Observer"
-NOTE = ("The observer (1.7)-(1.8): the phase flux λ_n from the measured v_n, i_n by (1.6) is compared "
-        "with the model flux λ\u0302_n(i_n, θ\u0302) of (A.11); the error function e_f of (A.9), with "
-        "f_n = cos θ (A.12) and f'_n its derivative (A.10) at θ\u0302, is switched by sgn and scaled by "
-        "K_θ and K_ω, and two integrators give ω\u0302 and θ\u0302, which is fed back to the flux model "
-        "and the error function. Drawn from these equations; the layout of the original is not known.")
+NOTE = (
+    "The observer (1.7)-(1.8): the phase flux λ_n from the measured v_n, i_n by (1.6) is compared "
+    "with the model flux λ\u0302_n(i_n, θ\u0302) of (A.11); the error function e_f of (A.9), with "
+    "f_n = cos θ (A.12) and f'_n its derivative (A.10) at θ\u0302, is switched by sgn and scaled by "
+    "K_θ and K_ω, and two integrators give ω\u0302 and θ\u0302, which is fed back to the flux model "
+    "and the error function. Drawn from these equations; the layout of the original is not known."
+)
 
 
 def make(result, out_root, name: str) -> None:
@@ -21,8 +24,15 @@ def make(result, out_root, name: str) -> None:
     flux = d.block(1.25, ym, r"$\lambda_n=\int_0^t (v_n - R_n i_n)\,d\xi$" "\n(1.6)", w=1.3, h=0.6)
     model = d.block(2.35, ytop, r"$\hat\lambda_n(i_n, \hat\theta)$" "\n(A.11)", w=1.1, h=0.5)
     s2 = d.sum(2.35, ym, {"w": "+", "n": "-"})
-    ef = d.block(3.4, ym, r"$\Sigma_n\, f_n'(\hat\theta)\,(\lambda_n-\hat\lambda_n)$" "\n"
-                 r"(A.9), $f_n=\cos\theta$", w=1.25, h=0.6)
+    ef = d.block(
+        3.4,
+        ym,
+        r"$\Sigma_n\, f_n'(\hat\theta)\,(\lambda_n-\hat\lambda_n)$"
+        "\n"
+        r"(A.9), $f_n=\cos\theta$",
+        w=1.25,
+        h=0.6,
+    )
     sg = d.block(4.62, ym, r"$\mathrm{sgn}$", w=0.46, h=0.38)
     dsg = d.dot(5.0, ym)
     kth = d.block(5.45, ym, r"$K_\theta$", w=0.42, h=0.36)

@@ -1,4 +1,5 @@
 """Figure 2.1: observation of the entire state vector, (2.2)-(2.6)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,9 +8,11 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Observation of the Entire State Vector"
-NOTE = ("The free plant x' = Ax with the single output y = a'x (2.2) (printed garbled as "
-        "'x' = Ax - ay = a'x') drives the observer z' = Bz + by (2.3); with B = A - ba' (2.6), i.e. T = I "
-        "in (2.5), the observer state z equals the plant state x after the initial transient.")
+NOTE = (
+    "The free plant x' = Ax with the single output y = a'x (2.2) (printed garbled as "
+    "'x' = Ax - ay = a'x') drives the observer z' = Bz + by (2.3); with B = A - ba' (2.6), i.e. T = I "
+    "in (2.5), the observer state z equals the plant state x after the initial transient."
+)
 
 
 def make(result, out_root, name: str) -> None:

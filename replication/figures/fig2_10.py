@@ -3,6 +3,7 @@ configuration of Fig. 2.9), regenerated on substitute data (see ``examples/ch2_c
 
 Also the shared drawing of the closed-loop Figures 2.10–2.12 (:func:`draw_closed_loop`).
 """
+
 from __future__ import annotations
 
 from . import style

@@ -1,5 +1,6 @@
 """Figure 2.11: responses of the SMO- and NESO-based control systems with 0.5 N m Coulomb friction (§2.3.5,
 after [48]), regenerated on substitute data (see ``examples/ch2_comparison/``)."""
+
 from __future__ import annotations
 
 from .fig2_10 import draw_closed_loop

@@ -1,4 +1,5 @@
 """Figure 2.2: the feedback law Lx realised by a functional observer, (2.8)-(2.13)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,10 +8,12 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Feedback Control Law $Lx$ Implemented by a Functional Observer"
-NOTE = ("The plant (2.8)-(2.9) and the functional observer (2.11)-(2.12), driven by u and y, whose output "
-        "z\u0302 estimates Lx (2.10), (2.13) and is fed straight back as u = z\u0302, the law u = Lx "
-        "behind (2.27)-(2.29) ((2.26) prints u = -(Dw + Ey), against the signs of (2.27)-(2.29)). "
-        "Drawn from the equations and the text.")
+NOTE = (
+    "The plant (2.8)-(2.9) and the functional observer (2.11)-(2.12), driven by u and y, whose output "
+    "z\u0302 estimates Lx (2.10), (2.13) and is fed straight back as u = z\u0302, the law u = Lx "
+    "behind (2.27)-(2.29) ((2.26) prints u = -(Dw + Ey), against the signs of (2.27)-(2.29)). "
+    "Drawn from the equations and the text."
+)
 
 
 def make(result, out_root, name: str) -> None:
@@ -32,7 +35,8 @@ def make(result, out_root, name: str) -> None:
     d.wire(dyn.e, out.w, label=r"$w$", pos=0.5)
     d.wire(out.e, sz.c, arrow=False)
     d.wire(sz.c, (6.35, yo), label=r"$\hat z \to Lx$", pos=0.55)
-    d.wire(sz.c, (sz.x, yr), (xl, yr), (xl, yt), su.c, arrow=False,
-           label=r"$u = \hat z$", seg=2, side="right", pos=0.55)
+    d.wire(
+        sz.c, (sz.x, yr), (xl, yr), (xl, yt), su.c, arrow=False, label=r"$u = \hat z$", seg=2, side="right", pos=0.55
+    )
     d.frame(1.45, 0.42, 4.9, 1.4, label="functional observer", loc="nw")
     style.save(d.fig, out_root, name)

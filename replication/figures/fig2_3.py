@@ -1,4 +1,5 @@
 """Figure 2.3: exploded view of Darouach's functional observer (2.44)-(2.45) on the plant (2.8)-(2.9)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,10 +8,12 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Exploded View of Darouach Functional Observer"
-NOTE = ("The three areas the text of §2.2.3 names: blue, the system dynamics x' = Ax + Bu, y = Cx "
-        "(2.8)-(2.9); red, the observer state w' = Nw + Jy + Hu (2.44); and the summing junction at the "
-        "bottom left forming z\u0302 = w + Ey (2.45) (D = I in Darouach's method), which estimates Lx. "
-        "Drawn from these equations; the grey of the output area is our choice (the text names no colour).")
+NOTE = (
+    "The three areas the text of §2.2.3 names: blue, the system dynamics x' = Ax + Bu, y = Cx "
+    "(2.8)-(2.9); red, the observer state w' = Nw + Jy + Hu (2.44); and the summing junction at the "
+    "bottom left forming z\u0302 = w + Ey (2.45) (D = I in Darouach's method), which estimates Lx. "
+    "Drawn from these equations; the grey of the output area is our choice (the text names no colour)."
+)
 
 
 def make(result, out_root, name: str) -> None:

@@ -1,4 +1,5 @@
 """Figure 2.4: state feedback through the reduced-order observer (2.46)-(2.54)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,11 +8,13 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Schematic of a Reduced-Order Observer"
-NOTE = ("The partitioned plant (2.46) with y = x_m (2.47) and the reduced-order observer "
-        "z' = Fz + Gy + Hu (2.53d), F, G, H from (2.54); the unmeasured states are read off as "
-        "x\u0302_u = z + Ly, the relation (2.52a) and (2.53a) use (the printed (2.51), 'z = x\u0302_u = Ly', "
-        "is garbled), and the controller receives y together with x\u0302_u. The text does not give "
-        "the control law, so the controller is drawn as a block.")
+NOTE = (
+    "The partitioned plant (2.46) with y = x_m (2.47) and the reduced-order observer "
+    "z' = Fz + Gy + Hu (2.53d), F, G, H from (2.54); the unmeasured states are read off as "
+    "x\u0302_u = z + Ly, the relation (2.52a) and (2.53a) use (the printed (2.51), 'z = x\u0302_u = Ly', "
+    "is garbled), and the controller receives y together with x\u0302_u. The text does not give "
+    "the control law, so the controller is drawn as a block."
+)
 
 
 def make(result, out_root, name: str) -> None:

@@ -1,4 +1,5 @@
 """Figure 2.5: a distributed control system over a lossy wireless network (§2.3.1)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,11 +8,13 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Distributed Control Systems"
-NOTE = ("The setting of §2.3.1: sensors, plant/actuators and controller at different places; each sensor "
-        "sends its measurement y_i,t in its own packet over the wireless network, where packets can be "
-        "lost (arrival γ_t, Pr(γ_t = 1) = λ, (2.59)); the LQG controller is a Kalman filter (2.58)-(2.59) "
-        "followed by state feedback whose command returns over the network. Dashed segments are the "
-        "unreliable wireless links. We drew what the text describes; the original's layout is not known.")
+NOTE = (
+    "The setting of §2.3.1: sensors, plant/actuators and controller at different places; each sensor "
+    "sends its measurement y_i,t in its own packet over the wireless network, where packets can be "
+    "lost (arrival γ_t, Pr(γ_t = 1) = λ, (2.59)); the LQG controller is a Kalman filter (2.58)-(2.59) "
+    "followed by state feedback whose command returns over the network. Dashed segments are the "
+    "unreliable wireless links. We drew what the text describes; the original's layout is not known."
+)
 
 
 def _link(d, x0, x1, y, xa, xb, label=None):
@@ -29,8 +32,7 @@ def make(result, out_root, name: str) -> None:
     xa, xb, y1, y2, yu = 3.2, 4.45, 2.0, 1.5, 0.75
     d.area(xa, 0.1, xb, 2.8, "grey")
     d.text((xa + xb) / 2, 2.55, "wireless\nnetwork", fs=schematic.FS - 0.5, color="0.3")
-    d.text((xa + xb) / 2, 0.38, "packet loss\n" r"$\Pr(\gamma_t = 1) = \lambda$", fs=schematic.FS - 1,
-           color="0.3")
+    d.text((xa + xb) / 2, 0.38, "packet loss\n" r"$\Pr(\gamma_t = 1) = \lambda$", fs=schematic.FS - 1, color="0.3")
     plant = d.block(0.85, 1.45, "Plant\nand\nactuators", w=1.2, h=1.7)
     s1 = d.block(2.35, y1, "Sensor 1", w=0.85, h=0.36)
     s2 = d.block(2.35, y2, "Sensor 2", w=0.85, h=0.36)

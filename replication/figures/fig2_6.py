@@ -3,6 +3,7 @@
 
 Also the shared drawing of the open-loop Figures 2.6–2.8 (:func:`draw_open_loop`).
 """
+
 from __future__ import annotations
 
 from . import style
@@ -35,8 +36,13 @@ def draw_open_loop(result, out_root, name: str, condition: str, caption: str) ->
     fig, ax = style.figure(2, 1, figsize=(7.2, 5.2), sharex=True)
     for o in _ORDER:
         extra = o in result.data["extra_observers"]
-        kw = dict(color=COLORS[o], lw=0.8 if extra else 1.0, ls="--" if extra else "-",
-                  label=f"{o} (beyond the thesis)" if extra else o, zorder=1 if o == "SMO" else 2)
+        kw = dict(
+            color=COLORS[o],
+            lw=0.8 if extra else 1.0,
+            ls="--" if extra else "-",
+            label=f"{o} (beyond the thesis)" if extra else o,
+            zorder=1 if o == "SMO" else 2,
+        )
         ax[0].plot(t, d[o]["e_pos"], **kw)
         ax[1].plot(t, d[o]["e_vel"], **kw)
     fig.suptitle(f"{caption} (substitute data)")

@@ -1,5 +1,6 @@
 """Figure 2.7: estimation errors of the HGO, SMO and NESO, with 0.5 N m Coulomb friction (§2.3.5,
 after [48]), regenerated on substitute data (see ``examples/ch2_comparison/``)."""
+
 from __future__ import annotations
 
 from .fig2_6 import draw_open_loop

@@ -1,4 +1,5 @@
 """Figure 2.9: observer-based state feedback with the NESO and a profile generator (§2.3.5)."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,12 +8,14 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Observer Based State Feedback Control Configuration"
-NOTE = ("The closed-loop test of §2.3.5 (after its reference [48]): a profile generator gives the desired "
-        "state trajectory (trapezoidal profile), the state feedback controller (designed by the separation "
-        "principle) acts on the reference minus the NESO estimates, and the NESO is driven by the control u "
-        "and the noisy measured output; friction or a sinusoidal disturbance enters the plant (Figs 2.11, "
-        "2.12). The text gives no equations, so we drew what it describes; whether the original also feeds "
-        "back an extended-state (disturbance) estimate is not known.")
+NOTE = (
+    "The closed-loop test of §2.3.5 (after its reference [48]): a profile generator gives the desired "
+    "state trajectory (trapezoidal profile), the state feedback controller (designed by the separation "
+    "principle) acts on the reference minus the NESO estimates, and the NESO is driven by the control u "
+    "and the noisy measured output; friction or a sinusoidal disturbance enters the plant (Figs 2.11, "
+    "2.12). The text gives no equations, so we drew what it describes; whether the original also feeds "
+    "back an extended-state (disturbance) estimate is not known."
+)
 
 
 def make(result, out_root, name: str) -> None:
@@ -38,6 +41,5 @@ def make(result, out_root, name: str) -> None:
     d.wire(dy.c, (6.4, yt), label=r"$y_m$", pos=0.5)
     d.wire(du.c, (du.x, yo + 0.12), (neso.w[0], yo + 0.12))
     d.wire(dy.c, (dy.x, yo), neso.e)
-    d.wire((neso.w[0], yo - 0.12), (s.x, yo - 0.12), s.s, label=r"$\hat x$ (estimated states)",
-           pos=0.45, side="below")
+    d.wire((neso.w[0], yo - 0.12), (s.x, yo - 0.12), s.s, label=r"$\hat x$ (estimated states)", pos=0.45, side="below")
     style.save(d.fig, out_root, name)

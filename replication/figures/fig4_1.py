@@ -1,4 +1,5 @@
 """Figure 4.1: the speed-sensorless PMSM drive with the sliding mode functional observer, as simulated here."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -7,15 +8,17 @@ __all__ = ["THESIS_CAPTION", "NOTE", "make"]
 
 
 THESIS_CAPTION = "Complete simulation model in block diagram form"
-NOTE = ("The closed loop as this project simulates it (§4.4.5): a PI speed controller acting on "
-        "ω_ref − ω\u0302 gives i_q,ref (i_d,ref = 0); PI current controllers give u'_d, u'_q; the decoupling "
-        "(4.55), evaluated with ω\u0302 and the measured currents, gives u_d, u_q for the nonlinear PMSM "
-        "(4.54a,b), (4.53c,d) (the sign of (4.53b)'s ωL_d i_d term corrected, as in replication/simulate/pmsm.py) with "
-        "load torque T_l; the sliding mode functional observer (4.4)-(4.5), driven by y = [i_d, i_q] and "
-        "u' = [u'_d, u'_q], returns z\u0302 = [î_q, ω\u0302] with the switching term Γ sgn(e_y), "
-        "e_y = Gy − Kz\u0302 (4.12). The labelled variant of the report feeds the machine's ω to the "
-        "decoupling instead. The thesis' figure is missing from the text, so this is our model, "
-        "not a copy of the original.")
+NOTE = (
+    "The closed loop as this project simulates it (§4.4.5): a PI speed controller acting on "
+    "ω_ref − ω\u0302 gives i_q,ref (i_d,ref = 0); PI current controllers give u'_d, u'_q; the decoupling "
+    "(4.55), evaluated with ω\u0302 and the measured currents, gives u_d, u_q for the nonlinear PMSM "
+    "(4.54a,b), (4.53c,d) (the sign of (4.53b)'s ωL_d i_d term corrected, as in replication/simulate/pmsm.py) with "
+    "load torque T_l; the sliding mode functional observer (4.4)-(4.5), driven by y = [i_d, i_q] and "
+    "u' = [u'_d, u'_q], returns z\u0302 = [î_q, ω\u0302] with the switching term Γ sgn(e_y), "
+    "e_y = Gy − Kz\u0302 (4.12). The labelled variant of the report feeds the machine's ω to the "
+    "decoupling instead. The thesis' figure is missing from the text, so this is our model, "
+    "not a copy of the original."
+)
 
 
 def _controllers(d, yd, yq):
@@ -40,8 +43,16 @@ def make(result, out_root, name: str) -> None:
     d = schematic.Diagram(7.0, 4.2)
     yd, yq, yc, yo, yg, ye = 3.65, 3.05, 3.35, 1.62, 1.02, 0.42
     sw, pid, piq = _controllers(d, yd, yq)
-    dec = d.block(4.75, yc, "Decoupling (4.55)\n" r"$u_d = u_d' - L_q\hat\omega i_q$" "\n"
-                  r"$u_q = u_q' + L_d\hat\omega i_d$", w=1.5, h=0.95)
+    dec = d.block(
+        4.75,
+        yc,
+        "Decoupling (4.55)\n"
+        r"$u_d = u_d' - L_q\hat\omega i_q$"
+        "\n"
+        r"$u_q = u_q' + L_d\hat\omega i_d$",
+        w=1.5,
+        h=0.95,
+    )
     pm = d.block(6.2, yc, "PMSM\n(4.54a,b),\n(4.53c,d)", w=0.8, h=0.95)
     dud, duq = d.dot(3.5, yd), d.dot(3.7, yq)
     d.wire(pid.e, dud.c, arrow=False)
@@ -53,8 +64,15 @@ def make(result, out_root, name: str) -> None:
     d.wire((pm.x, 4.15), pm.n, label=r"$T_l$", side="right", pos=0.2)
     # sliding mode functional observer (4.4)-(4.5) with e_y = G y - K z^ (4.12)
     d.frame(1.5, 0.04, 6.62, 2.25, label="sliding mode functional observer (4.4)-(4.6)", loc="sw")
-    obs = d.block(3.7, yo, r"$\dot w = Nw + Jy + Hu' + \Gamma\,\mathrm{sgn}(e_y)$  (4.4)" "\n"
-                  r"$\hat z = w + Ey$  (4.5)", w=2.75, h=0.6)
+    obs = d.block(
+        3.7,
+        yo,
+        r"$\dot w = Nw + Jy + Hu' + \Gamma\,\mathrm{sgn}(e_y)$  (4.4)"
+        "\n"
+        r"$\hat z = w + Ey$  (4.5)",
+        w=2.75,
+        h=0.6,
+    )
     d.wire(dud.c, (dud.x, obs.n[1]), label=r"$u_d'$", side="left", pos=0.9)
     d.wire(duq.c, (duq.x, obs.n[1]), label=r"$u_q'$", side="right", pos=0.85)
     dy = d.dot(6.0, yo)

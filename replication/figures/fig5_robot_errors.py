@@ -1,6 +1,7 @@
 """Beyond the thesis (Chapter 5 has no example): the flexible-joint robot with g = 0.333,
 z = (x2, x3, x4): errors of the Condition C observer with and without the sliding term,
 and of a Luenberger-type functional observer (Γ = 0, N Hurwitz, N22 unstable)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -41,6 +42,8 @@ def make(result, out_root, name: str) -> None:
     ax[0].set(xlabel="t [s]", ylabel=r"$e_y = x_2 - \hat z_1$ [rad/s]", title="(a) sliding variable")
 
     ax[1].set(xlabel="t [s]", ylabel=r"$e_{x_3} = x_3 - \hat z_2$ [rad]", title="(b) link-angle error")
-    ax[2].set(xlabel="t [s]", ylabel=r"$\|z - \hat z\|$ [rad, rad/s]", title="(c) estimation error", ylim=(LOG_FLOOR, 10))
-    style.tight_layout_legend_below(fig, ax[0].get_lines()[:len(runs)], ncol=len(runs))
+    ax[2].set(
+        xlabel="t [s]", ylabel=r"$\|z - \hat z\|$ [rad, rad/s]", title="(c) estimation error", ylim=(LOG_FLOOR, 10)
+    )
+    style.tight_layout_legend_below(fig, ax[0].get_lines()[: len(runs)], ncol=len(runs))
     style.save(fig, out_root, name)

@@ -1,4 +1,5 @@
 """Figure C.1: the ideal sliding mode loop (C.1), (C.4), (C.5); also the loop drawn by Figure C.3."""
+
 from __future__ import annotations
 
 from . import schematic, style
@@ -6,12 +7,16 @@ from . import schematic, style
 __all__ = ["THESIS_CAPTION", "NOTE", "draw_loop", "make"]
 
 
-THESIS_CAPTION = ("Block Diagram of ideal sliding mode control loop. A discontinuous controller forces the "
-                  "output $x(t)$ of the plant to exactly track the desired trajectory $x_d(t)$. No "
-                  "chattering occurs since the control loop is free of unmodelled dynamics")
-NOTE = ("The loop of §C.1.2: the sliding variable s = x_d − x (C.4) drives the discontinuous controller "
-        "w = M sign(s) (C.5), which acts directly (w = u, no actuator) on the plant "
-        "x' = ax + d + bw (C.1). Drawn from these equations.")
+THESIS_CAPTION = (
+    "Block Diagram of ideal sliding mode control loop. A discontinuous controller forces the "
+    "output $x(t)$ of the plant to exactly track the desired trajectory $x_d(t)$. No "
+    "chattering occurs since the control loop is free of unmodelled dynamics"
+)
+NOTE = (
+    "The loop of §C.1.2: the sliding variable s = x_d − x (C.4) drives the discontinuous controller "
+    "w = M sign(s) (C.5), which acts directly (w = u, no actuator) on the plant "
+    "x' = ax + d + bw (C.1). Drawn from these equations."
+)
 
 
 def draw_loop(d, x0: float, actuator: bool, y=1.2, yfb=0.25) -> None:

@@ -1,4 +1,5 @@
 """Figure C.2: ideal sliding mode in the first-order example of Appendix C (w = u)."""
+
 from __future__ import annotations
 
 from . import style
@@ -28,8 +29,7 @@ def make(result, out_root, name: str) -> None:
     ax[0].legend(loc="upper center", ncol=2)
     ax[1].plot(eul["t"], eul["u"], color="k", lw=0.4, label=rf"$u(t)$, sampled every {eul['t'][1]:g} s")
     ax[1].plot(t, d["weq"], "--", color="w", lw=1.4, label=r"$w_{eq}(t)=g$ (C.15)")
-    ax[1].set(xlabel="t [s]", ylabel=r"$u$, $w_{eq}$ [-]", title="(b) control and equivalent control",
-              ylim=(-2.6, 3.9))
+    ax[1].set(xlabel="t [s]", ylabel=r"$u$, $w_{eq}$ [-]", title="(b) control and equivalent control", ylim=(-2.6, 3.9))
     leg = ax[1].legend(loc="upper center", facecolor="0.85")
     leg.get_lines()[1].set_color("0.3")
     ax[2].plot(t, sim.s[:, 0], color="C2")

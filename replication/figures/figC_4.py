@@ -1,4 +1,5 @@
 """Figure C.4: chattering of the Appendix C example with the second-order actuator (C.2)."""
+
 from __future__ import annotations
 
 from . import style
@@ -27,8 +28,12 @@ def make(result, out_root, name: str) -> None:
     ax = ax.ravel()
     ax[0].plot(t, d["act_xd"], "--", color="C1", label=r"$x_d(t)$")
     ax[0].plot(t, sim.x[:, 0], color="C0", lw=0.9, label=r"$x(t)$")
-    ax[0].set(xlabel="t [s]", ylabel=r"$x$, $x_d$ [-]", ylim=(-1.15, 1.75),
-              title=rf"(a) output and desired output, $\omega$ = {d['omega']:g}")
+    ax[0].set(
+        xlabel="t [s]",
+        ylabel=r"$x$, $x_d$ [-]",
+        ylim=(-1.15, 1.75),
+        title=rf"(a) output and desired output, $\omega$ = {d['omega']:g}",
+    )
     ax[0].legend(loc="upper center", ncol=2)
     win = (t >= U_WINDOW[0]) & (t <= U_WINDOW[1])
     ax[1].step(t[win], M * sim.sigma[win, 0], where="pre", color="k", lw=1.0, label=r"control $u(t)$")
@@ -36,14 +41,23 @@ def make(result, out_root, name: str) -> None:
     ax[1].set(xlabel="t [s]", ylabel=r"$u$, $w$ [-]", title="(b) control and actuator output", ylim=(-2.6, 3.4))
     ax[1].legend(loc="upper center", ncol=2)
     ax[2].plot(t, sim.s[:, 0], color="C2", lw=0.8)
-    ax[2].set(xlabel="t [s]", ylabel=r"$s=x_d-x$ [-]", title="(c) sliding variable: no sliding, chattering",
-              ylim=(-0.15, 0.15))
+    ax[2].set(
+        xlabel="t [s]",
+        ylabel=r"$s=x_d-x$ [-]",
+        title="(c) sliding variable: no sliding, chattering",
+        ylim=(-0.15, 0.15),
+    )
     z0, z1 = d["zoom"]
     for i, (om, bsim) in enumerate(sorted(d["bandwidth"].items())):
         sel = (bsim.t >= z0) & (bsim.t <= z1)
         st = d["stats"][om]
-        ax[3].plot(bsim.t[sel], bsim.s[sel, 0], color=f"C{i}", lw=1.0,
-                   label=rf"$\omega$ = {om:g}:" "\n" rf"{st['frequency']:.3g} Hz, max|s| = {st['amplitude']:.2g}")
+        ax[3].plot(
+            bsim.t[sel],
+            bsim.s[sel, 0],
+            color=f"C{i}",
+            lw=1.0,
+            label=rf"$\omega$ = {om:g}:" "\n" rf"{st['frequency']:.3g} Hz, max|s| = {st['amplitude']:.2g}",
+        )
     ax[3].set(xlabel="t [s]", ylabel=r"$s$ [-]", title=r"(d) larger bandwidth: faster, smaller, not removed")
     style.legend_outside(ax[3])
     style.tight_layout(fig)

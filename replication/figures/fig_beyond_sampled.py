@@ -1,5 +1,6 @@
 """Beyond the thesis (§7.2, discrete time): the continuous PMSM observer run at sample time h
 against the discrete design of its ZOH model; h_chatter and h_div; e_y's band (Fig. 4.6)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -29,18 +30,37 @@ def make(result, out_root, name: str) -> None:
     st = result.data["sampled"]
     h, runs = st["h"], st["runs"]
     fig, ax = style.figure(1, 2, figsize=(10.5, 3.8))
-    labels = {"euler": "naive: forward Euler", "hold": "naive: held inputs (c2d)", "discrete": "discrete design (ZOH model)"}
+    labels = {
+        "euler": "naive: forward Euler",
+        "hold": "naive: held inputs (c2d)",
+        "discrete": "discrete design (ZOH model)",
+    }
     for key, mk in (("euler", "o-"), ("hold", "s--"), ("discrete", "^-")):
         ax[0].loglog(*_finite(h, runs[key]["e1_pp"]), mk, ms=4, label=labels[key])
     ax[0].axhline(st["threshold"], color="0.3", ls=":", lw=1.0)
-    ax[0].annotate("1 % of the speed reference", (h[0], st["threshold"]), textcoords="offset points", xytext=(2, 3),
-                   fontsize=style.NOTE_FS)
+    ax[0].annotate(
+        "1 % of the speed reference",
+        (h[0], st["threshold"]),
+        textcoords="offset points",
+        xytext=(2, 3),
+        fontsize=style.NOTE_FS,
+    )
     for val, lab, ls in ((st["h_chatter"], r"$h_{chatter}$", "--"), (st["h_div"], r"$h_{div}$", "-")):
         ax[0].axvline(val, color="C1", ls=ls, lw=0.9)
-        ax[0].annotate(f"{lab} = {val:.3g} pu", (val, st["threshold"] * 1e-4), textcoords="offset points",
-                       xytext=(-4, 0), rotation=90, fontsize=style.NOTE_FS, ha="right")
-    ax[0].set(xlabel="sample time h [pu] (1 pu = 1.06 ms)", ylabel=r"steady peak-to-peak of $e_1$ [pu]",
-              title="(a) speed error after the load step")
+        ax[0].annotate(
+            f"{lab} = {val:.3g} pu",
+            (val, st["threshold"] * 1e-4),
+            textcoords="offset points",
+            xytext=(-4, 0),
+            rotation=90,
+            fontsize=style.NOTE_FS,
+            ha="right",
+        )
+    ax[0].set(
+        xlabel="sample time h [pu] (1 pu = 1.06 ms)",
+        ylabel=r"steady peak-to-peak of $e_1$ [pu]",
+        title="(a) speed error after the load step",
+    )
     style.legend_outside(ax[0])
     checked = [(hh, b) for hh, b in zip(h, st["band_check"]) if b.get("checked")]
     hb = [x for x, _ in checked]

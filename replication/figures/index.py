@@ -10,6 +10,7 @@ Status of a thesis figure:
 * ``redrawn schematic`` — a block diagram redrawn from what the caption and text describe;
 * ``not regenerable`` — with the reason (none at present: every figure is covered).
 """
+
 from __future__ import annotations
 
 import importlib
@@ -79,7 +80,9 @@ def entries(results) -> list[IndexEntry]:
             note, claims, assumptions = f.caption, tuple(f.claims), tuple(f.assumptions)
         else:
             note, claims, assumptions = "no chapter in this run produces it", (), ()
-        out.append(IndexEntry(number, name, caption, status_of(name, produced), _script(name), note, claims, assumptions))
+        out.append(
+            IndexEntry(number, name, caption, status_of(name, produced), _script(name), note, claims, assumptions)
+        )
     return out
 
 
@@ -95,6 +98,11 @@ def extra_figures(results) -> list[IndexEntry]:
     list of IndexEntry
     """
     thesis = {figure_name(n) for n, _, _ in THESIS_FIGURES}
-    return [IndexEntry("", f.name, "", "beyond the thesis", _script(f.name), f.caption, tuple(f.claims),
-                       tuple(f.assumptions))
-            for r in results for f in r.figures if f.name not in thesis]
+    return [
+        IndexEntry(
+            "", f.name, "", "beyond the thesis", _script(f.name), f.caption, tuple(f.claims), tuple(f.assumptions)
+        )
+        for r in results
+        for f in r.figures
+        if f.name not in thesis
+    ]

@@ -14,6 +14,7 @@ A figure passes when
 :func:`check` on every figure it writes, so ``make replicate`` and every test that draws a figure
 refuse an unreadable one.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -81,8 +82,9 @@ def _boxes(fig, renderer, ticks) -> list[tuple[str, object, object]]:
         out += [(t.get_text(), _text_box(t, renderer), ax) for t in texts if _shown(t)]
     out += [(t.get_text(), _text_box(t, renderer), fig) for t in fig.texts if _shown(t)]
     for leg in _legends(fig):
-        out.append((f"legend [{', '.join(t.get_text() for t in leg.get_texts())}]", leg.get_window_extent(renderer),
-                    leg))
+        out.append(
+            (f"legend [{', '.join(t.get_text() for t in leg.get_texts())}]", leg.get_window_extent(renderer), leg)
+        )
     return out
 
 
@@ -107,13 +109,17 @@ def _overlap(a, b) -> bool:
 
 def _outside_figure(fig, boxes) -> list[str]:
     page, c = fig.bbox, FIGURE_CLEARANCE_PX
-    return [f"text {a!r} leaves the figure (or touches its edge)" for a, bb, _ in boxes
-            if bb.x0 < page.x0 + c or bb.x1 > page.x1 - c or bb.y0 < page.y0 + c or bb.y1 > page.y1 - c]
+    return [
+        f"text {a!r} leaves the figure (or touches its edge)"
+        for a, bb, _ in boxes
+        if bb.x0 < page.x0 + c or bb.x1 > page.x1 - c or bb.y0 < page.y0 + c or bb.y1 > page.y1 - c
+    ]
 
 
 def _overlapping_texts(boxes) -> list[str]:
-    return [f"text {a!r} overlaps {b!r}" for (a, ba, _), (b, bb, _) in itertools.combinations(boxes, 2)
-            if _overlap(ba, bb)]
+    return [
+        f"text {a!r} overlaps {b!r}" for (a, ba, _), (b, bb, _) in itertools.combinations(boxes, 2) if _overlap(ba, bb)
+    ]
 
 
 def _axis_labels(fig, ticks) -> list[str]:

@@ -1,4 +1,5 @@
 """The performance-evaluation figure shared by the four classes (``fig_beyond_perf_*``)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,7 +13,12 @@ PANELS = ("initial error", "unknown input", "noise", "parameters +10%")
 COLORS = {"SMFO": "C0", "functional Luenberger": "C1", "full order": "C2"}
 #: KIND → the units of time and of the functional's error (the PMSM is per unit, the robot's
 #: error mixes angles and rates, §3.4 and §6.4 are dimensionless)
-UNITS = {"neutral": ("s", "-"), "unknown-input": ("pu", "pu"), "lipschitz": ("s", "rad, rad/s"), "descriptor": ("s", "-")}
+UNITS = {
+    "neutral": ("s", "-"),
+    "unknown-input": ("pu", "pu"),
+    "lipschitz": ("s", "rad, rad/s"),
+    "descriptor": ("s", "-"),
+}
 #: points drawn per curve (a panel is about 400 pixels wide)
 MAX_POINTS = 200
 
@@ -49,7 +55,10 @@ def plot_comparison(result, out_root, name: str) -> None:
     table.auto_set_font_size(False)
     table.set_fontsize(6.5)
     table.scale(1.0, 0.95)
-    fig.suptitle(result.data["labels"][kind] + (": " + "; ".join(f"{o} does not exist" for o in d["missing"])
-                                                if d["missing"] else ""), fontsize=9)
+    fig.suptitle(
+        result.data["labels"][kind]
+        + (": " + "; ".join(f"{o} does not exist" for o in d["missing"]) if d["missing"] else ""),
+        fontsize=9,
+    )
     style.tight_layout(fig)
     style.save(fig, out_root, name)

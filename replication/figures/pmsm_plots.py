@@ -4,6 +4,7 @@
 primary configuration (decoupling with ω̂) and the variant (decoupling with the machine's ω),
 and the sampled-relay illustration; nothing here simulates or designs.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,20 +26,35 @@ def _ms(t):
 def _stop_note(ax, run) -> None:
     if np.isfinite(run.diverged_at_s):
         ax.axvline(_ms(run.diverged_at_s), color="k", lw=0.6, ls=":")
-        ax.annotate(f"stopped at {run.diverged_at_s * 1e3:.3g} ms\n(|$\\hat\\omega$| or |$e_1$| > 10 pu)",
-                    (0.03, 0.95), xycoords="axes fraction", va="top", fontsize=style.NOTE_FS)
+        ax.annotate(
+            f"stopped at {run.diverged_at_s * 1e3:.3g} ms\n(|$\\hat\\omega$| or |$e_1$| > 10 pu)",
+            (0.03, 0.95),
+            xycoords="axes fraction",
+            va="top",
+            fontsize=style.NOTE_FS,
+        )
 
 
 def _mark_sliding(ax, ts: float, y=0.0) -> None:
     if np.isfinite(ts):
         ax.plot([_ms(ts)], [y], "o", color="k", ms=4.5, zorder=5)
-        ax.annotate(f"sliding from {ts * 1e3:.3g} ms", (_ms(ts), y), textcoords="offset points", xytext=(0, -9),
-                    ha="center", va="top", fontsize=style.NOTE_FS)
+        ax.annotate(
+            f"sliding from {ts * 1e3:.3g} ms",
+            (_ms(ts), y),
+            textcoords="offset points",
+            xytext=(0, -9),
+            ha="center",
+            va="top",
+            fontsize=style.NOTE_FS,
+        )
 
 
 def fig4_2(result, out_root, name: str) -> None:
     """e_y, e_1 and the phase plane from Fig. 4.2's initial errors, both configurations."""
-    runs = [(result.data["primary"]["fig42"], PRIMARY_LABEL, "-"), (result.data["variant"]["fig42"], VARIANT_LABEL, "--")]
+    runs = [
+        (result.data["primary"]["fig42"], PRIMARY_LABEL, "-"),
+        (result.data["variant"]["fig42"], VARIANT_LABEL, "--"),
+    ]
     fig, ax = style.figure(1, 3, figsize=(10.5, 3.6))
     for run, lab, ls in runs:
         ax[0].plot(_ms(run.t_s), run["e_y"], ls, label=lab)
@@ -46,9 +62,14 @@ def fig4_2(result, out_root, name: str) -> None:
         ax[2].plot(run["e_y"], run["e_1"], ls, label=lab)
     first = runs[0][0]
     ax[0].plot([_ms(first.reaching_time_s)], [0.0], "s", color="C1", ms=4.5, zorder=5)
-    ax[0].annotate(f"first arrival {first.reaching_time_s * 1e3:.3g} ms\n(a crossing)", (_ms(first.reaching_time_s), 0),
-                   textcoords="axes fraction", xytext=(0.36, 0.22), fontsize=style.NOTE_FS,
-                   arrowprops=dict(arrowstyle="->", lw=0.6))
+    ax[0].annotate(
+        f"first arrival {first.reaching_time_s * 1e3:.3g} ms\n(a crossing)",
+        (_ms(first.reaching_time_s), 0),
+        textcoords="axes fraction",
+        xytext=(0.36, 0.22),
+        fontsize=style.NOTE_FS,
+        arrowprops=dict(arrowstyle="->", lw=0.6),
+    )
     _mark_sliding(ax[0], result.data["sliding_from"]["fig42"])
     # the time axes start a little before 0, so that the first arrival is not drawn on the frame
     ax[0].set(xlabel="t [ms]", ylabel=r"$e_y$ [pu]", title=r"(a) $e_y(t)$", xlim=(-3, 80))
@@ -106,8 +127,15 @@ def fig4_4(result, out_root, name: str) -> None:
         _stop_note(a, p)
         a.set_yscale("symlog", linthresh=1e-3)
     _errors(ax[2], ax[3], v, VARIANT_LABEL)
-    for a, t in zip(ax, (r"(a) $\hat\omega$ in (4.55): $e_y$", r"(b) $\hat\omega$ in (4.55): $e_1$", r"(c) $\omega$ in (4.55): $e_y$",
-                         r"(d) $\omega$ in (4.55): $e_1$")):
+    for a, t in zip(
+        ax,
+        (
+            r"(a) $\hat\omega$ in (4.55): $e_y$",
+            r"(b) $\hat\omega$ in (4.55): $e_1$",
+            r"(c) $\omega$ in (4.55): $e_y$",
+            r"(d) $\omega$ in (4.55): $e_1$",
+        ),
+    ):
         a.set(xlabel="t [ms]", title=t, ylabel=r"$e_y$ [pu]" if "e_y" in t else r"$e_1$ [pu]")
     style.tight_layout(fig)
     style.save(fig, out_root, name)
@@ -160,8 +188,7 @@ def fig4_6(result, out_root, name: str) -> None:
         a.legend(loc="best")
     keep = saw["t_s"] >= saw["t_s"][-1] - 0.004
     ax[2].plot(_ms(saw["t_s"][keep]), saw["e"][keep, 0], drawstyle="steps-post", lw=0.8)
-    ax[2].set(xlabel="t [ms]", ylabel=r"$e_y$ [pu]",
-              title=f"(c) sampled sign, h = {saw['h_s'] * 1e6:g} µs")
+    ax[2].set(xlabel="t [ms]", ylabel=r"$e_y$ [pu]", title=f"(c) sampled sign, h = {saw['h_s'] * 1e6:g} µs")
     style.tight_layout(fig)
     style.save(fig, out_root, name)
 
@@ -212,11 +239,23 @@ def fig4_8(result, out_root, name: str) -> None:
             ax[0].plot([_ms(ts)], [0.0], "o", color=color, ms=5, mec="k", mew=0.4, zorder=5)
             ax[2].plot([_ms(ts)], [k], "o", color=color, ms=6, mec="k", mew=0.4)
     ax[2].axvline(THESIS_ONSET_MS, color="k", lw=0.8, ls=":")
-    ax[2].annotate("text: about\n160 ms", (THESIS_ONSET_MS, -0.6), textcoords="offset points", xytext=(-4, -4),
-                   ha="right", va="top", fontsize=style.NOTE_FS)
+    ax[2].annotate(
+        "text: about\n160 ms",
+        (THESIS_ONSET_MS, -0.6),
+        textcoords="offset points",
+        xytext=(-4, -4),
+        ha="right",
+        va="top",
+        fontsize=style.NOTE_FS,
+    )
     ax[2].set_yticks(range(len(order)), [_pattern(s) for s in order])
-    ax[2].set(xlim=(0, 1.15 * THESIS_ONSET_MS), ylim=(len(order) - 0.4, -0.6), xlabel="onset [ms]",
-              ylabel=r"signs of the $R_s, L_d, L_q$ errors", title="(c) onset of sustained sliding")
+    ax[2].set(
+        xlim=(0, 1.15 * THESIS_ONSET_MS),
+        ylim=(len(order) - 0.4, -0.6),
+        xlabel="onset [ms]",
+        ylabel=r"signs of the $R_s, L_d, L_q$ errors",
+        title="(c) onset of sustained sliding",
+    )
     ax[0].set(xlabel="t [ms]", ylabel=r"$e_y$ [pu]", title=r"(a) $e_y$ (dots: onset of sliding)")
     ax[1].set(xlabel="t [ms]", ylabel=r"$e_1$ [pu]", title=r"(b) $e_1$")
     style.legend_outside(ax[2], handles=ax[1].get_lines(), title=r"$R_s, L_d, L_q$")

@@ -6,6 +6,7 @@ junctions, split points, orthogonal wires with arrow heads and labels, dashed
 grouping frames and coloured areas; labels are mathtext (no LaTeX install).
 A figure module writes ``Diagram.fig`` with :func:`style.save` (deterministic PDF and SVG).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -96,8 +97,7 @@ class Diagram:
         return Node(x, y, 0.0, 0.0)
 
     # ------------------------------------------------------------------ wires and text
-    def wire(self, *pts, arrow=True, label=None, seg=0, pos=0.5, side=None, fs=FS,
-             dashed=False, color="black"):
+    def wire(self, *pts, arrow=True, label=None, seg=0, pos=0.5, side=None, fs=FS, dashed=False, color="black"):
         """An orthogonal (or any) polyline through ``pts``, ending in an arrow head.
 
         ``label`` is written beside segment ``seg`` (default: the first) at fraction ``pos``,
@@ -116,9 +116,19 @@ class Diagram:
         xs, ys = zip(*line)
         self.ax.add_line(Line2D(xs, ys, lw=LW, color=color, ls=ls, solid_capstyle="butt", zorder=_Z["wire"]))
         if arrow:
-            self.ax.add_patch(FancyArrowPatch(line[-1], pts[-1], arrowstyle="-|>,head_length=0.45,head_width=0.2",
-                                              mutation_scale=10, lw=LW, color=color, shrinkA=0, shrinkB=0,
-                                              zorder=_Z["wire"]))
+            self.ax.add_patch(
+                FancyArrowPatch(
+                    line[-1],
+                    pts[-1],
+                    arrowstyle="-|>,head_length=0.45,head_width=0.2",
+                    mutation_scale=10,
+                    lw=LW,
+                    color=color,
+                    shrinkA=0,
+                    shrinkB=0,
+                    zorder=_Z["wire"],
+                )
+            )
         if label is not None:
             self.wire_label(pts, label, seg=seg, pos=pos, side=side, fs=fs)
 
@@ -128,27 +138,41 @@ class Diagram:
         x, y = x0 + pos * (x1 - x0), y0 + pos * (y1 - y0)
         horizontal = abs(y1 - y0) <= abs(x1 - x0)
         side = side or ("above" if horizontal else "right")
-        dx, dy, ha, va = {"above": (0, gap, "center", "bottom"), "below": (0, -gap, "center", "top"),
-                          "left": (-gap, 0, "right", "center"), "right": (gap, 0, "left", "center")}[side]
+        dx, dy, ha, va = {
+            "above": (0, gap, "center", "bottom"),
+            "below": (0, -gap, "center", "top"),
+            "left": (-gap, 0, "right", "center"),
+            "right": (gap, 0, "left", "center"),
+        }[side]
         self.text(x + dx, y + dy, label, ha=ha, va=va, fs=fs)
 
     def text(self, x, y, s, ha="center", va="center", fs=FS, color="black", **kw):
         """Text (mathtext allowed) at (x, y) inches."""
-        self.ax.text(x, y, s, ha=ha, va=va, fontsize=fs, color=color, zorder=_Z["text"],
-                     multialignment="center", **kw)
+        self.ax.text(x, y, s, ha=ha, va=va, fontsize=fs, color=color, zorder=_Z["text"], multialignment="center", **kw)
 
     # ------------------------------------------------------------------ grouping
     def frame(self, x0, y0, x1, y1, label=None, color="0.35", loc="nw", fs=FS - 0.5):
         """A dashed grouping frame with an optional ``label`` at corner ``loc`` ('nw', 'ne', 'sw', 'se')."""
-        self.ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fc="none", ec=color, lw=LW,
-                                    ls=(0, (4, 2.5)), zorder=_Z["frame"]))
+        self.ax.add_patch(
+            Rectangle((x0, y0), x1 - x0, y1 - y0, fc="none", ec=color, lw=LW, ls=(0, (4, 2.5)), zorder=_Z["frame"])
+        )
         self._corner_label(x0, y0, x1, y1, label, loc, color, fs)
 
     def area(self, x0, y0, x1, y1, colour="grey", label=None, loc="nw", fs=FS - 0.5):
         """A coloured (light fill) rounded area grouping part of a diagram."""
         fc, ec = AREAS[colour]
-        self.ax.add_patch(FancyBboxPatch((x0, y0), x1 - x0, y1 - y0, boxstyle="round,pad=0,rounding_size=0.08",
-                                         fc=fc, ec=ec, lw=LW, zorder=_Z["area"]))
+        self.ax.add_patch(
+            FancyBboxPatch(
+                (x0, y0),
+                x1 - x0,
+                y1 - y0,
+                boxstyle="round,pad=0,rounding_size=0.08",
+                fc=fc,
+                ec=ec,
+                lw=LW,
+                zorder=_Z["area"],
+            )
+        )
         self._corner_label(x0, y0, x1, y1, label, loc, ec, fs)
 
     def _corner_label(self, x0, y0, x1, y1, label, loc, color, fs, pad=0.06):

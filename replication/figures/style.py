@@ -6,11 +6,11 @@ or producer version, the SVG ids come from a fixed hash salt, and both are writt
 atomically, so two runs give byte-identical files and an interrupted run leaves the
 previous ones intact.
 """
+
 from __future__ import annotations
 
-from pathlib import Path
-
 import logging
+from pathlib import Path
 
 import matplotlib
 
@@ -77,9 +77,24 @@ PAGE_IN, PAGE_MARGIN_IN, CAPTION_FS = (11.69, 8.27), 0.4, 8
 PDF_METADATA = {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None}
 SVG_METADATA = {"Date": None, "Creator": None, "Format": None, "Type": None}
 
-__all__ = ["figure", "empty_figure", "save", "pdf_path", "svg_path", "collect_for_review", "take_collected", "add_collected",
-           "write_review", "legend_outside", "tight_layout", "tight_layout_legend_below", "COLORS", "LINESTYLES",
-           "NOTE_FS", "PAGE_IN"]
+__all__ = [
+    "figure",
+    "empty_figure",
+    "save",
+    "pdf_path",
+    "svg_path",
+    "collect_for_review",
+    "take_collected",
+    "add_collected",
+    "write_review",
+    "legend_outside",
+    "tight_layout",
+    "tight_layout_legend_below",
+    "COLORS",
+    "LINESTYLES",
+    "NOTE_FS",
+    "PAGE_IN",
+]
 
 #: while a review is being collected: figure name → the (still open) matplotlib figure
 _REVIEW: dict | None = None
@@ -260,8 +275,10 @@ def _onto_page(fig, name: str, caption: str) -> None:
     lines = textwrap.wrap(caption, width=chars)
     cap_h = (len(lines) + 0.5) * CAPTION_FS * 1.25 / 72
     if w > W - 2 * m or h + cap_h > H - 2 * m:
-        raise ValueError(f"figure {name} ({w:g} x {h:g} in) and its caption ({len(lines)} lines) do not fit an "
-                         f"A4 landscape page ({W} x {H} in, margin {m} in)")
+        raise ValueError(
+            f"figure {name} ({w:g} x {h:g} in) and its caption ({len(lines)} lines) do not fit an "
+            f"A4 landscape page ({W} x {H} in, margin {m} in)"
+        )
     ox, oy = (W - w) / 2, H - m - h
     for ax in fig.axes:  # the same drawing, in page coordinates
         b = ax.get_position()

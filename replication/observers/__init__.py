@@ -15,6 +15,7 @@ KIND                      chapter  module
 ``descriptor``            6        :mod:`replication.observers.descriptor`
 ========================  =======  ============================================
 """
+
 from __future__ import annotations
 
 from . import darouach, descriptor, lipschitz, neutral, unknown_input
@@ -23,10 +24,21 @@ from .record import ObserverDesign, Verification
 from .spec import Skeleton, Spec
 from .stabilisation import GivenZ2, PolePlacement, Stabilisation
 
-__all__ = ["SPECS", "design", "conditions", "exact_design", "ObserverDesign", "Verification",
-           "Spec", "Skeleton", "Stabilisation", "PolePlacement", "GivenZ2"]
+__all__ = [
+    "SPECS",
+    "design",
+    "conditions",
+    "exact_design",
+    "ObserverDesign",
+    "Verification",
+    "Spec",
+    "Skeleton",
+    "Stabilisation",
+    "PolePlacement",
+    "GivenZ2",
+]
 
 #: KIND → spec, in thesis order
-SPECS: dict[str, Spec] = {s.kind: s for s in (darouach.SPEC, neutral.SPEC, unknown_input.SPEC, lipschitz.SPEC,
-                                               descriptor.SPEC)}
-
+SPECS: dict[str, Spec] = {
+    s.kind: s for s in (darouach.SPEC, neutral.SPEC, unknown_input.SPEC, lipschitz.SPEC, descriptor.SPEC)
+}

@@ -4,6 +4,7 @@ A spec builds its Σ, Ψ, Λ, Φ through an ``ops`` object, so the same code run
 (every design) and, for rational data such as the thesis examples, in exact arithmetic
 (sympy), where it proves the printed intermediate quantities.
 """
+
 from __future__ import annotations
 
 import numpy as np

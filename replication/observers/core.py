@@ -23,6 +23,7 @@ Each existence condition is evaluated once, in its cheapest form, read off one S
 evaluated by :func:`conditions` (and compared in the claims and tests), not by every
 design.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -35,9 +36,18 @@ from ..conditions import Condition, Form, Role, detectable, discrete, solvabilit
 from ..errors import InvalidSystem, NotCertified, NumericallyUnreliable, ObserverDoesNotExist
 from ..formatting import fmt_modes, fmt_num
 from ..lazy import lazy_import
-from ..tolerances import (EPS, EXACT_ESCALATION_ENTRIES, TINY, NEAR_AXIS_RTOL, POLE_RTOL, RANK_RTOL, RELIABLE_MARGIN,
-                          USER_RTOL_RANGE,
-                          VERIFY_FORWARD_RTOL, VERIFY_RTOL)
+from ..tolerances import (
+    EPS,
+    EXACT_ESCALATION_ENTRIES,
+    NEAR_AXIS_RTOL,
+    POLE_RTOL,
+    RANK_RTOL,
+    RELIABLE_MARGIN,
+    TINY,
+    USER_RTOL_RANGE,
+    VERIFY_FORWARD_RTOL,
+    VERIFY_RTOL,
+)
 from .backends import ExactOps, FloatOps, block
 from .partition import Partition, partition_L
 from .record import ObserverDesign, Verification, relative_residual
@@ -46,8 +56,19 @@ from .stabilisation import GivenZ2, Stabilisation, StabilisationContext
 
 sp = lazy_import("sympy")
 
-__all__ = ["design", "conditions", "exact_design", "check_rtol", "verify", "fg_blocks", "float_skeleton", "prepare",
-           "Prepared", "assemble", "free_parameter_solution"]
+__all__ = [
+    "design",
+    "conditions",
+    "exact_design",
+    "check_rtol",
+    "verify",
+    "fg_blocks",
+    "float_skeleton",
+    "prepare",
+    "Prepared",
+    "assemble",
+    "free_parameter_solution",
+]
 
 
 # ------------------------------------------------------------------ inputs
@@ -94,7 +115,9 @@ def sliding_gain_matrix(spec: Spec, r_tilde: int, sliding_gain=None, Gamma1=None
     if Gamma1 is None:
         g = 1.0 if sliding_gain is None else sliding_gain
         if isinstance(g, bool) or not isinstance(g, (int, float, np.floating)) or not (np.isfinite(g) and g > 0):
-            raise InvalidSystem(f"sliding_gain: must be a positive finite number (Gamma1 = {spec.gamma_sign:+d}·sliding_gain·I), got {g!r}")
+            raise InvalidSystem(
+                f"sliding_gain: must be a positive finite number (Gamma1 = {spec.gamma_sign:+d}·sliding_gain·I), got {g!r}"
+            )
         return spec.gamma_sign * float(g) * np.eye(r_tilde)
     G1 = linalg.as_float_matrix(Gamma1, "Gamma1") if r_tilde else np.zeros((0, 0))
     if G1.shape != (r_tilde, r_tilde):
@@ -102,9 +125,11 @@ def sliding_gain_matrix(spec: Spec, r_tilde: int, sliding_gain=None, Gamma1=None
     B = spec.error_sign * G1
     off = np.sum(np.abs(B), axis=1) - np.abs(np.diag(B)) if r_tilde else np.zeros(0)
     if r_tilde and not np.all(-np.diag(B) > off):
-        raise InvalidSystem("Gamma1: the switching term must be stabilising: in the error equation it enters as "
-                            f"{'+' if spec.error_sign > 0 else '-'}Gamma1 sgn(e_y), which needs a negative, row-dominant "
-                            f"diagonal (a {'negative' if spec.error_sign > 0 else 'positive'} definite-like Gamma1)")
+        raise InvalidSystem(
+            "Gamma1: the switching term must be stabilising: in the error equation it enters as "
+            f"{'+' if spec.error_sign > 0 else '-'}Gamma1 sgn(e_y), which needs a negative, row-dominant "
+            f"diagonal (a {'negative' if spec.error_sign > 0 else 'positive'} definite-like Gamma1)"
+        )
     return G1
 
 
@@ -158,14 +183,19 @@ def _drop_rounding(Gj, factor, Phi):
 # --------------------------------------------------------- deciding conditions
 def _solvability_condition(spec: Spec, sk: Skeleton, factor, rt: int, exact_sk=None) -> Condition:
     ex = None if exact_sk is None else (exact_sk.Sigma, exact_sk.Psi[rt:, :])
-    return solvability(spec.deciding_labels[Role.SOLVABILITY],
-                       "rank [Sigma; Psi2] = rank Sigma (X2 Sigma = Psi2 is solvable)", factor,
-                       np.asarray(sk.Psi)[rt:], exact=ex)
+    return solvability(
+        spec.deciding_labels[Role.SOLVABILITY],
+        "rank [Sigma; Psi2] = rank Sigma (X2 Sigma = Psi2 is solvable)",
+        factor,
+        np.asarray(sk.Psi)[rt:],
+        exact=ex,
+    )
 
 
 def _first_rows_solvable(sk: Skeleton, factor, rt: int) -> Condition:
-    return solvability("X1 Sigma = Psi1", "rows of Psi1 in the row space of Sigma (L1 = G C)", factor,
-                       np.asarray(sk.Psi)[:rt])
+    return solvability(
+        "X1 Sigma = Psi1", "rows of Psi1 in the row space of Sigma (L1 = G C)", factor, np.asarray(sk.Psi)[:rt]
+    )
 
 
 def _detectability_condition(spec: Spec, F22, G2, rtol, exact_FG=None, domain=None) -> Condition:
@@ -179,11 +209,15 @@ def _detectability_condition(spec: Spec, F22, G2, rtol, exact_FG=None, domain=No
 
 
 #: what a failing deciding condition of each role means, in a refusal's one line
-_FAILS_MEANING = {Role.SOLVABILITY: "the observer equations of Theorem 1 have no solution",
-                  Role.DETECTABILITY: "N22 cannot be made Hurwitz (an unobservable mode with Re >= 0)"}
+_FAILS_MEANING = {
+    Role.SOLVABILITY: "the observer equations of Theorem 1 have no solution",
+    Role.DETECTABILITY: "N22 cannot be made Hurwitz (an unobservable mode with Re >= 0)",
+}
 #: the same for a discrete-time system (Schur: the closed unstable region is |z| >= 1)
-_FAILS_MEANING_DISCRETE = {**_FAILS_MEANING,
-                           Role.DETECTABILITY: "N22 cannot be made Schur (an unobservable mode with |z| >= 1)"}
+_FAILS_MEANING_DISCRETE = {
+    **_FAILS_MEANING,
+    Role.DETECTABILITY: "N22 cannot be made Schur (an unobservable mode with |z| >= 1)",
+}
 
 
 def _refuse(spec: Spec, system, cond: Condition, part: Partition, rtol, small: bool = True):
@@ -193,18 +227,33 @@ def _refuse(spec: Spec, system, cond: Condition, part: Partition, rtol, small: b
     how = "exactly" if cond.exact_holds is False else "reliably"
     note = ""
     if small:
-        printed = [c for c in spec.printed_conditions(system, part, exact=False, rtol=rtol)
-                   if c.role is cond.role and c.form is Form.PRINTED]
+        printed = [
+            c
+            for c in spec.printed_conditions(system, part, exact=False, rtol=rtol)
+            if c.role is cond.role and c.form is Form.PRINTED
+        ]
         note = "".join(f"; NB {c.label} holds as printed (see the report)" for c in printed if c.holds)
     meanings = _FAILS_MEANING_DISCRETE if getattr(system, "dt", None) is not None else _FAILS_MEANING
     meaning = meanings[cond.role].replace("N22", spec.n22_label.split(" =")[0])
-    raise ObserverDoesNotExist(f"no observer: {cond.label} fails {how}, so {meaning} (thesis condition "
-                               f"{spec.label(cond.role)}){note}", cond)
+    raise ObserverDoesNotExist(
+        f"no observer: {cond.label} fails {how}, so {meaning} (thesis condition {spec.label(cond.role)}){note}", cond
+    )
 
 
 # ------------------------------------------------------------------ design
-def design(spec: Spec, system, *, poles=None, Z1=None, Z2=None, tol=None, sliding_gain=None, Gamma1=None,
-           exact: bool = False, **options) -> ObserverDesign:
+def design(
+    spec: Spec,
+    system,
+    *,
+    poles=None,
+    Z1=None,
+    Z2=None,
+    tol=None,
+    sliding_gain=None,
+    Gamma1=None,
+    exact: bool = False,
+    **options,
+) -> ObserverDesign:
     """Design the chapter's observer (the Design Algorithm of its section; module docstring).
 
     Parameters
@@ -274,16 +323,23 @@ def _design_normalised(spec, system, rtol, exact, given, options, exc) -> Observ
     if norm.trivial or (cond is not None and cond.exact_holds is False):
         raise exc
     if isinstance(exc, (ObserverDoesNotExist, NotCertified)):
-        verdicts = {c.role: c.verdict for c in conditions(spec, norm.system, exact=exact, rtol=rtol, printed=False,
-                                                           normalised=False)}
+        verdicts = {
+            c.role: c.verdict
+            for c in conditions(spec, norm.system, exact=exact, rtol=rtol, printed=False, normalised=False)
+        }
         if verdicts.get(cond.role) is not True:
             raise exc
     if any(given[k] is not None for k in ("Z1", "Z2", "Gamma1")):
         raise exc
     try:
-        dn = _design_as_given(spec, norm.system, rtol, exact, dict(given, poles=norm.poles_in(given["poles"]),
-                                                                   sliding_gain=norm.gain_in(given["sliding_gain"])),
-                              options)
+        dn = _design_as_given(
+            spec,
+            norm.system,
+            rtol,
+            exact,
+            dict(given, poles=norm.poles_in(given["poles"]), sliding_gain=norm.gain_in(given["sliding_gain"])),
+            options,
+        )
     except NumericallyUnreliable:
         raise exc from None
     return verify(norm.map_back(dn, system))
@@ -357,8 +413,9 @@ def prepare(spec: Spec, system, rtol=None, *, part: Partition | None = None, **o
     return Prepared(part, sk, linalg.svd_factor(sk.Sigma, rtol, spec.sigma_scale(system, sk)))
 
 
-def assemble(spec: Spec, system, *, Z2, Z1=None, Gamma1=None, sliding_gain=None, tol=None, verified: bool = True,
-             **options) -> ObserverDesign:
+def assemble(
+    spec: Spec, system, *, Z2, Z1=None, Gamma1=None, sliding_gain=None, tol=None, verified: bool = True, **options
+) -> ObserverDesign:
     """The observer for free parameters the caller chose: steps 1, 3 and 5–10 with Z2 given
     and without the decisions of steps 2–4.
 
@@ -414,8 +471,10 @@ def assemble(spec: Spec, system, *, Z2, Z1=None, Gamma1=None, sliding_gain=None,
     _finite("the observer matrices", *d.matrices.values())
     if verified:
         return verify(d)
-    unchecked = dataclasses.replace(d.verification, failures=("not verified: assembled for given free parameters "
-                                                              "(core.assemble with verified=False)",))
+    unchecked = dataclasses.replace(
+        d.verification,
+        failures=("not verified: assembled for given free parameters (core.assemble with verified=False)",),
+    )
     return dataclasses.replace(d, verification=unchecked)
 
 
@@ -441,14 +500,16 @@ def check_block_scales(spec: Spec, system, rtol=None) -> None:
     if hi / lo > limit:
         raise NumericallyUnreliable(
             f"badly scaled data: ||{big}|| = {hi:.3g} and ||{small}|| = {lo:.3g} in Sigma differ by more than "
-            f"{limit:.3g}; rescale time (A, B, D by 1/alpha) or the unknown input (D)")
+            f"{limit:.3g}; rescale time (A, B, D by 1/alpha) or the unknown input (D)"
+        )
 
 
 def _finite(what: str, *Ms) -> None:
     """Overflow anywhere (e.g. from a huge Z1) is refused, not propagated as NaN."""
     if not all(np.all(np.isfinite(np.asarray(M, dtype=float))) for M in Ms):
-        raise NumericallyUnreliable(f"overflow: {what} have non-finite entries (the data or the given Z1/Z2 are "
-                                    "too large for double precision)")
+        raise NumericallyUnreliable(
+            f"overflow: {what} have non-finite entries (the data or the given Z1/Z2 are too large for double precision)"
+        )
 
 
 def _decide(spec, system, part, sk, factor, rtol, exact, options, refuse: bool):
@@ -460,9 +521,11 @@ def _decide(spec, system, part, sk, factor, rtol, exact, options, refuse: bool):
     """
     rt = part.r_tilde
     if refuse and not part.rank_CL.reliable:
-        raise NumericallyUnreliable(f"r~ (the rows of L in the row space of C) is not decided reliably: rank [C; L] "
-                                    f"has margin {fmt_num(part.rank_CL.margin, 3)}",
-                                    checks={"rank [C; L]": part.rank_CL.describe()})
+        raise NumericallyUnreliable(
+            f"r~ (the rows of L in the row space of C) is not decided reliably: rank [C; L] "
+            f"has margin {fmt_num(part.rank_CL.margin, 3)}",
+            checks={"rank [C; L]": part.rank_CL.describe()},
+        )
     lazy = _ExactOnDemand(spec, system, part, options)
     c1 = _solvability_condition(spec, sk, factor, rt, lazy.skeleton() if exact else None)
     if not c1.reliable and c1.exact_holds is None and lazy.affordable(sk):
@@ -472,8 +535,10 @@ def _decide(spec, system, part, sk, factor, rtol, exact, options, refuse: bool):
         _require(spec, system, c1, part, rtol, small)
         first = _first_rows_solvable(sk, factor, rt)
         if not first.holds:
-            raise NumericallyUnreliable("L1 = G C does not hold to working accuracy (the first r~ rows of Q L are not "
-                                        "in the row space of C)", first)
+            raise NumericallyUnreliable(
+                "L1 = G C does not hold to working accuracy (the first r~ rows of Q L are not in the row space of C)",
+                first,
+            )
     F, G, Sp, Pr = fg_blocks(sk, factor, rt, FloatOps(rtol))
     exact_fg = lazy.FG() if exact and c1.exact_holds else None
     c2 = _detectability_condition(spec, F[1][1], G[1], rtol, exact_fg, system.domain)
@@ -532,9 +597,11 @@ def _require(spec, system, cond: Condition, part, rtol, small: bool = True) -> N
     if cond.verdict is True or (cond.exact_holds is None and cond.holds):
         return
     if not cond.reliable and cond.exact_holds is None:
-        raise NumericallyUnreliable(f"cannot decide {cond.label} reliably in floating point (margin "
-                                    f"{fmt_num(cond.margin, 3)}): try --exact (exact arithmetic) or rescale the data",
-                                    cond)
+        raise NumericallyUnreliable(
+            f"cannot decide {cond.label} reliably in floating point (margin "
+            f"{fmt_num(cond.margin, 3)}): try --exact (exact arithmetic) or rescale the data",
+            cond,
+        )
     _refuse(spec, system, cond, part, rtol, small)
 
 
@@ -554,7 +621,9 @@ def _assemble(spec, system, part, sk, F, G, Sp, Pr, stab, Z1, Gam1, conds, rtol)
     rt, k = part.r_tilde, sk.Sigma.shape[0]
     Z1 = np.zeros((rt, k)) if Z1 is None or (rt == 0 and np.size(Z1) == 0) else linalg.as_float_matrix(Z1, "Z1")
     if Z1.shape != (rt, k):
-        raise InvalidSystem(f"Z1: must be {rt}x{k} (r~ rows, one column per row of Sigma), got {Z1.shape[0]}x{Z1.shape[1]}")
+        raise InvalidSystem(
+            f"Z1: must be {rt}x{k} (r~ rows, one column per row of Sigma), got {Z1.shape[0]}x{Z1.shape[1]}"
+        )
     X, N = free_parameter_solution(FloatOps(rtol), sk, F, G, Sp, Pr, Z1, stab.Z2, rt, stab.N22)
     named = _split_columns(spec, system, X)
     m = spec.assemble(system, N, named, FloatOps(rtol), sk, part.Q @ system.L)
@@ -603,7 +672,7 @@ def free_parameter_solution(ops, sk: Skeleton, F, G, Sp, Pr, Z1, Z2, r_tilde: in
 def _split_columns(spec, system, X) -> dict:
     out, c = {}, 0
     for name, w in spec.unknowns(system):
-        out[name] = X[:, c:c + w]
+        out[name] = X[:, c : c + w]
         c += w
     if c != X.shape[1]:
         raise AssertionError(f"{spec.kind}: unknown blocks cover {c} of {X.shape[1]} columns of X")
@@ -641,10 +710,12 @@ def verify(d: ObserverDesign) -> ObserverDesign:
     failures = [f"{k}: relative residual {v:.2g} > {VERIFY_RTOL:g}" for k, v in bad_rel.items()]
     tags = [f"{k} relative residual" for k in bad_rel]
     bad_fwd = {k: v for k, v in d.forward_residuals().items() if not v <= VERIFY_FORWARD_RTOL}
-    failures += [f"{k}: residual {v:.2g} of the size of the equation's data (> {VERIFY_FORWARD_RTOL:g}: gains amplify "
-                 "rounding)" for k, v in bad_fwd.items()]
+    failures += [
+        f"{k}: residual {v:.2g} of the size of the equation's data (> {VERIFY_FORWARD_RTOL:g}: gains amplify rounding)"
+        for k, v in bad_fwd.items()
+    ]
     tags += [f"{k} residual against the data" for k in bad_fwd]
-    N22 = d.N_blocks[d.r_tilde:, d.r_tilde:]
+    N22 = d.N_blocks[d.r_tilde :, d.r_tilde :]
     eig = np.linalg.eigvals(N22) if N22.size else np.zeros(0)
     max_re = float(np.max(eig.real)) if eig.size else None
     thr = -NEAR_AXIS_RTOL * max(1.0, float(np.linalg.norm(N22, 2)) if N22.size else 1.0)
@@ -654,22 +725,27 @@ def verify(d: ObserverDesign) -> ObserverDesign:
         failures.append(f"N22 is not Hurwitz with margin: eigenvalues {fmt_modes(eig)} (need max Re < {thr:.2g})")
         tags.append("N22 is not Hurwitz with margin")
     if schur is not None and not schur.stable:
-        failures.append(f"N22 is not Schur with margin: eigenvalues {fmt_modes(eig)} (need max |z| < "
-                        f"{1 - schur.threshold:.6g})")
+        failures.append(
+            f"N22 is not Schur with margin: eigenvalues {fmt_modes(eig)} (need max |z| < {1 - schur.threshold:.6g})"
+        )
         tags.append("N22 is not Schur with margin")
     errs = _pole_errors(d.stabilisation.requested, eig)
     bad = [e for e in errs if not e <= POLE_RTOL]
     if bad:
-        failures.append(f"achieved N22 eigenvalues {fmt_modes(eig)} differ from the requested "
-                        f"{fmt_modes(d.stabilisation.requested)} by up to {max(bad):.2g} (relative) > {POLE_RTOL:g}")
+        failures.append(
+            f"achieved N22 eigenvalues {fmt_modes(eig)} differ from the requested "
+            f"{fmt_modes(d.stabilisation.requested)} by up to {max(bad):.2g} (relative) > {POLE_RTOL:g}"
+        )
         tags.append("the achieved N22 eigenvalues differ from the requested ones")
     v = Verification(rel, VERIFY_RTOL, max_re, thr, tuple(errs), POLE_RTOL, tuple(failures), schur)
     out = dataclasses.replace(d, verification=v)
     if failures:
         first = failures[0] if len(failures[0]) <= 100 else tags[0]  # (a spectrum can be long: the JSON has it)
         also = f"; also: {', '.join(tags[1:])}" if len(tags) > 1 else ""
-        raise NumericallyUnreliable(f"the observer failed its self-check: {first}{also}",
-                                    checks={**rel, "max Re eig N22": max_re, "failures": list(failures)})
+        raise NumericallyUnreliable(
+            f"the observer failed its self-check: {first}{also}",
+            checks={**rel, "max Re eig N22": max_re, "failures": list(failures)},
+        )
     return out
 
 
@@ -679,8 +755,9 @@ def _pole_errors(requested, achieved) -> list[float]:
 
 
 # -------------------------------------------------------------- conditions
-def conditions(spec: Spec, system, *, exact: bool = False, rtol=None, printed: bool = True,
-               normalised: bool = True) -> list[Condition]:
+def conditions(
+    spec: Spec, system, *, exact: bool = False, rtol=None, printed: bool = True, normalised: bool = True
+) -> list[Condition]:
     """Every existence condition of the chapter: the printed forms (Theorems 2 and 3 and
     their equivalents from the proofs, corrected forms where the printed ones are wrong)
     and the deciding forms the design evaluates, each with its role and form.
@@ -745,8 +822,11 @@ def _normalised(spec, system):
 
 
 def _on_normalised(c: Condition) -> Condition:
-    return dataclasses.replace(c, detail="decided on the normalised data (exact powers of two: units of time, outputs "
-                                         "and functionals): " + c.detail)
+    return dataclasses.replace(
+        c,
+        detail="decided on the normalised data (exact powers of two: units of time, outputs "
+        "and functionals): " + c.detail,
+    )
 
 
 def deciding_conditions(spec: Spec, system, part: Partition, *, exact: bool = False, rtol=None) -> list[Condition]:

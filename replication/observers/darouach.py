@@ -17,6 +17,7 @@ the role of N22), so this spec only changes what differs:
   C̄ = C − (I − L⁺L); as in (2.35) they are A(I − L⁺L) and C(I − L⁺L) (the symbolic step
   ch2.darouach_2_32_2_35 records the correction).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -66,8 +67,11 @@ class DarouachSpec(UnknownInputSpec):
         """Theorem 2 of §2.2.2 with D = I: (2.14a)–(2.14c)."""
         N, J, H, E, P = (m[k] for k in ("N", "J", "H", "E", "P"))
         u = unit(s.L, np.hstack([s.A, s.B]))
-        return {"(2.14a)": Residual(((J, s.C), (-P, s.A), (N, P)), u), "(2.14b)": Residual(((H,), (-P, s.B)), u),
-                "(2.14c)": Residual(((s.L,), (-P,), (-E, s.C)), unit(s.L))}
+        return {
+            "(2.14a)": Residual(((J, s.C), (-P, s.A), (N, P)), u),
+            "(2.14b)": Residual(((H,), (-P, s.B)), u),
+            "(2.14c)": Residual(((s.L,), (-P,), (-E, s.C)), unit(s.L)),
+        }
 
     def printed_conditions(self, s, part, *, exact, rtol):
         """Lemma 1: (2.36) and (2.37) as printed (L in place of L2: there is no sliding part)."""

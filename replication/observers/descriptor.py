@@ -23,6 +23,7 @@ design uses the deciding forms: solvability of X2 Σ = Ψ2 ("(6.48)", in the for
 rank [Σ; Ψ2] = rank Σ of the text before (6.48)) and detectability of (F22, G2)
 ((6.52), with the dimension p − r̃).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -74,24 +75,35 @@ class DescriptorSpec(Spec):
     feedthrough = "M"
     input_channels = (("y", "J"), ("u", "H"), ("sgn", "Gamma"))
     surface_name = "K"
-    input_forms = ((("E", "A", "B", "C", "L"), "from_matrices"),
-                   (("Abar", "B", "D", "Cbar", "W", "L"), "from_unknown_input"))
+    input_forms = (
+        (("E", "A", "B", "C", "L"), "from_matrices"),
+        (("Abar", "B", "D", "Cbar", "W", "L"), "from_unknown_input"),
+    )
     exposed_extras = ("Au",)
     error_definition = "e = z^ - z, z = L x   (6.3c)"
     observer_equations = ("xi' = N xi + J y + H u + Gamma sgn(e_y)   (6.3a)", "z^ = xi + M y   (6.3b)")
-    surface_equation = "e_y = K_surface e = K_surface z^ - G y; sliding surface e_y = 0   (6.4), (6.12) with e of (6.3c)"
-    error_dynamics = ("[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 + Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
-                      "N_ij the blocks of Q N Q^T; Gamma1 = -sliding_gain I is stabilising   (6.20)")
+    surface_equation = (
+        "e_y = K_surface e = K_surface z^ - G y; sliding surface e_y = 0   (6.4), (6.12) with e of (6.3c)"
+    )
+    error_dynamics = (
+        "[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 + Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
+        "N_ij the blocks of Q N Q^T; Gamma1 = -sliding_gain I is stabilising   (6.20)"
+    )
     reaching_label = "(6.19)"
     legend_entries = {
         "N": ("observer state matrix (p x p)", "(6.3a); N P E + J C - P A = 0 (6.16)"),
         "J": ("gain on the output y", "(6.3a); J = T + N M (6.36c,e)"),
         "H": ("gain on the known input u", "(6.3a); H = P B (6.17)"),
         "M": ("feedthrough of y into the estimate", "(6.3b) z^ = xi + M y; P E + M C = L (6.18)"),
-        "P": ("Theorem 1's P: xi - P E x -> 0 (E is the plant's E of (6.2), not an observer matrix)",
-              "(6.6a), (6.16)-(6.18)"),
+        "P": (
+            "Theorem 1's P: xi - P E x -> 0 (E is the plant's E of (6.2), not an observer matrix)",
+            "(6.6a), (6.16)-(6.18)",
+        ),
         "T": ("T = J - N M, an unknown of (6.34)/(6.35)", "(6.36c), (6.36e)"),
-        "K": ("the thesis' K: the sliding-surface selector [I 0] of (6.11), mapped to z (= K_surface)", "(6.4), (6.11)"),
+        "K": (
+            "the thesis' K: the sliding-surface selector [I 0] of (6.11), mapped to z (= K_surface)",
+            "(6.4), (6.11)",
+        ),
     }
 
     def unknowns(self, s):
@@ -125,18 +137,29 @@ class DescriptorSpec(Spec):
         """Theorem 1's (6.16)–(6.18)."""
         N, J, H, M, P = (m[k] for k in ("N", "J", "H", "M", "P"))
         u = unit(s.L, np.hstack([s.A, s.B]), over=s.E)  # the size of P·(data): L/E times the data
-        return {"(6.16)": Residual(((N, P, s.E), (J, s.C), (-P, s.A)), u), "(6.17)": Residual(((H,), (-P, s.B)), u),
-                "(6.18)": Residual(((P, s.E), (M, s.C), (-s.L,)), unit(s.L))}
+        return {
+            "(6.16)": Residual(((N, P, s.E), (J, s.C), (-P, s.A)), u),
+            "(6.17)": Residual(((H,), (-P, s.B)), u),
+            "(6.18)": Residual(((P, s.E), (M, s.C), (-s.L,)), unit(s.L)),
+        }
 
     def printed_conditions(self, s, part, *, exact, rtol):
         """(6.23) and (6.24) as printed, the corrected (6.24) and (6.48) as printed."""
         L2x = _exact_L2(s, part) if exact else None
         b = _theorem2_blocks(s, part.L2, FloatOps())
         bx = None if L2x is None else _theorem2_blocks(s, L2x, ExactOps)
-        printed = theorem2_conditions(b, bx, ("(6.23)", "(6.24)"), "as printed", l2row_in_condition2=True, rtol=rtol,
-                                      domain=s.domain)
-        corrected = theorem2_conditions(b, bx, ("(6.23)", "(6.24) corrected"), "corrected: no [L2 0] row in the LHS",
-                                        rtol=rtol, forms=(Form.CORRECTED, Form.CORRECTED), domain=s.domain)[1]
+        printed = theorem2_conditions(
+            b, bx, ("(6.23)", "(6.24)"), "as printed", l2row_in_condition2=True, rtol=rtol, domain=s.domain
+        )
+        corrected = theorem2_conditions(
+            b,
+            bx,
+            ("(6.23)", "(6.24) corrected"),
+            "corrected: no [L2 0] row in the LHS",
+            rtol=rtol,
+            forms=(Form.CORRECTED, Form.CORRECTED),
+            domain=s.domain,
+        )[1]
         return printed + [corrected, _printed_6_48(s, part, rtol)]
 
 
@@ -145,15 +168,22 @@ def _printed_6_48(s, part, rtol) -> Condition:
     in the text before it)."""
     sk = SPEC.skeleton(s, part.Q @ s.L, FloatOps(rtol))
     S = np.asarray(sk.Sigma)
-    P2 = np.asarray(sk.Psi)[part.r_tilde:]
+    P2 = np.asarray(sk.Psi)[part.r_tilde :]
     L2row = np.hstack([part.L2, np.zeros((part.L2.shape[0], s.N))])
-    return rank_equality("(6.48) as printed", "rank [Psi2; Sigma; L2 0] = rank Sigma", np.vstack([P2, S, L2row]), S,
-                         rtol=rtol, role=Role.SOLVABILITY, form=Form.PRINTED)
+    return rank_equality(
+        "(6.48) as printed",
+        "rank [Psi2; Sigma; L2 0] = rank Sigma",
+        np.vstack([P2, S, L2row]),
+        S,
+        rtol=rtol,
+        role=Role.SOLVABILITY,
+        form=Form.PRINTED,
+    )
 
 
 def _exact_L2(s, part):
     Lx = core.exact_functional(s, part)
-    return None if Lx is None else Lx[part.r_tilde:, :]
+    return None if Lx is None else Lx[part.r_tilde :, :]
 
 
 def _theorem2_blocks(s: DescriptorSystem, L2, ops):
@@ -166,15 +196,30 @@ def _theorem2_blocks(s: DescriptorSystem, L2, ops):
     k = L2.shape[0]
     Z = ops.zeros
     core_ = block(ops, [[C @ Au, C], [C, Z(r, Nn)], [Z(n, Nn), E]])
-    return dict(core=core_, L2A=ops.hstack(L2 @ Au, L2), L2row=ops.hstack(L2, Z(k, Nn)),
-                sX=ops.hstack(L2, Z(k, Nn)), s0=ops.hstack(-L2 @ Au, -L2))
+    return dict(
+        core=core_,
+        L2A=ops.hstack(L2 @ Au, L2),
+        L2row=ops.hstack(L2, Z(k, Nn)),
+        sX=ops.hstack(L2, Z(k, Nn)),
+        s0=ops.hstack(-L2 @ Au, -L2),
+    )
 
 
 SPEC = DescriptorSpec()
 
 
-def design(system: DescriptorSystem, *, poles=None, Z1=None, Z2=None, tol=None, sliding_gain=None, Gamma1=None,
-           exact: bool = False, Au_free=None):
+def design(
+    system: DescriptorSystem,
+    *,
+    poles=None,
+    Z1=None,
+    Z2=None,
+    tol=None,
+    sliding_gain=None,
+    Gamma1=None,
+    exact: bool = False,
+    Au_free=None,
+):
     """The 10-step Design Algorithm of §6.3 (see :func:`replication.observers.core.design`).
 
     Parameters
@@ -198,8 +243,9 @@ def design(system: DescriptorSystem, *, poles=None, Z1=None, Z2=None, tol=None, 
     InvalidSystem, NumericallyUnreliable
     """
     opts = {} if Au_free is None else dict(Au_free=Au_free)
-    return core.design(SPEC, system, poles=poles, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1,
-                       exact=exact, **opts)
+    return core.design(
+        SPEC, system, poles=poles, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1, exact=exact, **opts
+    )
 
 
 def conditions(system: DescriptorSystem, *, exact: bool = False, rtol=None) -> list[Condition]:

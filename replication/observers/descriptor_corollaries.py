@@ -22,6 +22,7 @@ i.e. W of full column rank and the system (E, A, C) strongly detectable.  Coroll
 printed conditions are what the *corrected* Theorem 2 reduces to (its Condition 2 has
 no [L2 0] row).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -31,11 +32,18 @@ from ..conditions import Condition, crhp_rank_equality, discrete, rank_equality,
 from ..errors import InvalidSystem
 from ..systems import DescriptorSystem
 from .backends import FloatOps
-from .partition import partition_L
 from .descriptor import solve_Au
+from .partition import partition_L
 
-__all__ = ["unknown_input_parts", "applies", "corollary1_printed", "corollary2_printed", "q_matrices",
-           "corollary3_printed", "corrected_special_case_1_2"]
+__all__ = [
+    "unknown_input_parts",
+    "applies",
+    "corollary1_printed",
+    "corollary2_printed",
+    "q_matrices",
+    "corollary3_printed",
+    "corrected_special_case_1_2",
+]
 
 
 def unknown_input_parts(system: DescriptorSystem, rtol=None):
@@ -88,9 +96,11 @@ def applies(system: DescriptorSystem, rtol=None) -> dict[str, bool]:
     n, q, _, W = unknown_input_parts(system)
     N = n + q
     rank_CL = linalg.rank_decision(np.vstack([system.C, system.L]), rtol).rank
-    return {"case1": system.L.shape == (N, N) and np.allclose(system.L, np.eye(N)),
-            "case2": rank_CL == N,
-            "case3": linalg.rank_decision(W, rtol).rank == q}
+    return {
+        "case1": system.L.shape == (N, N) and np.allclose(system.L, np.eye(N)),
+        "case2": rank_CL == N,
+        "case3": linalg.rank_decision(W, rtol).rank == q,
+    }
 
 
 def corollary1_printed(system: DescriptorSystem, rtol=None) -> list[Condition]:
@@ -118,8 +128,9 @@ def corollary1_printed(system: DescriptorSystem, rtol=None) -> list[Condition]:
     Au = solve_Au(system.E, system.A, FloatOps(rtol))
     N = n + q
     c1 = Condition("(6.58)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
-    c2 = _pencil_equals("(6.59)", "Rank(sI - A_u) = Rank(W) - q for all Re s >= 0", np.eye(N), Au, dW.rank - q,
-                        system.domain)
+    c2 = _pencil_equals(
+        "(6.59)", "Rank(sI - A_u) = Rank(W) - q for all Re s >= 0", np.eye(N), Au, dW.rank - q, system.domain
+    )
     return [c1, c2]
 
 
@@ -149,8 +160,9 @@ def corollary2_printed(system: DescriptorSystem, rtol=None) -> list[Condition]:
     part = partition_L(system.L, system.C, rtol)
     T = np.vstack([part.L2, system.C])
     c1 = Condition("(6.65)", "Rank(W) = q", dW.rank == q, dW.rank, q, dW.margin)
-    c2 = _pencil_equals("(6.66)", "Rank(s[L2; C] - [L2; C] A_u) = Rank(W) - q for all Re s >= 0", T, T @ Au,
-                        dW.rank - q, system.domain)
+    c2 = _pencil_equals(
+        "(6.66)", "Rank(s[L2; C] - [L2; C] A_u) = Rank(W) - q for all Re s >= 0", T, T @ Au, dW.rank - q, system.domain
+    )
     return [c1, c2]
 
 
@@ -239,8 +251,15 @@ def corollary3_printed(system: DescriptorSystem, rtol=None) -> list[Condition]:
     c1 = rank_equality("(6.72)", "Corollary 3 Condition 1", np.vstack([R, L2 @ Ared, system.C, L2]), rhs, rtol=rtol)
     X = np.vstack([L2, np.zeros((R.shape[0] + system.C.shape[0], system.N))])
     Y = np.vstack([L2 @ Ared, -R, -system.C])
-    c2 = crhp_rank_equality("(6.73)", region_text("Corollary 3 Condition 2, for all Re s >= 0", system.domain), X, Y,
-                            rhs, rtol=rtol, domain=system.domain)
+    c2 = crhp_rank_equality(
+        "(6.73)",
+        region_text("Corollary 3 Condition 2, for all Re s >= 0", system.domain),
+        X,
+        Y,
+        rhs,
+        rtol=rtol,
+        domain=system.domain,
+    )
     return [c1, c2]
 
 
@@ -270,7 +289,13 @@ def corrected_special_case_1_2(system: DescriptorSystem, rtol=None) -> list[Cond
     X = np.vstack([system.E, np.zeros_like(system.C)])
     Y = np.vstack([system.A, -system.C])
     d = _pencil_rank(X, Y, n + q, system.domain)
-    c2 = Condition("(6.59)/(6.66) corrected", region_text("Rank [sE - A; C] = n + q for all Re s >= 0", system.domain),
-                   d.holds, d.normal_rank,
-                   n + q, d.margin, "rank drops at " + ", ".join(f"{z:.6g}" for z in d.drops) if d.drops else "")
+    c2 = Condition(
+        "(6.59)/(6.66) corrected",
+        region_text("Rank [sE - A; C] = n + q for all Re s >= 0", system.domain),
+        d.holds,
+        d.normal_rank,
+        n + q,
+        d.margin,
+        "rank drops at " + ", ".join(f"{z:.6g}" for z in d.drops) if d.drops else "",
+    )
     return [c1, c2]

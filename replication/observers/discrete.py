@@ -12,6 +12,7 @@ the domain's verdict on N22.
 Supported kinds: every spec without ``no_discrete_form`` (``darouach``, ``unknown-input``,
 ``lipschitz`` and ``descriptor``; ``neutral`` is refused, ARCHITECTURE.md says why).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -45,8 +46,9 @@ class DiscreteDesign:
     n22: object
 
 
-def design(spec, system, domain: Domain, *, poles=None, Z1=None, tol=None, sliding_gain=None,
-           Gamma1=None) -> DiscreteDesign:
+def design(
+    spec, system, domain: Domain, *, poles=None, Z1=None, tol=None, sliding_gain=None, Gamma1=None
+) -> DiscreteDesign:
     """The Design Algorithm of the chapter (§2.2.3, §4.3, §5.3, §6.3) for a discrete-time system.
 
     Parameters
@@ -85,7 +87,9 @@ def design(spec, system, domain: Domain, *, poles=None, Z1=None, tol=None, slidi
     if system.dt is None:
         system = system.in_discrete_time(domain.dt)
     elif system.dt != domain.dt:
-        raise InvalidSystem(f"discrete design: the system's sample time dt = {fmt_num(system.dt)} differs from the "
-                            f"domain's {fmt_num(domain.dt)}")
+        raise InvalidSystem(
+            f"discrete design: the system's sample time dt = {fmt_num(system.dt)} differs from the "
+            f"domain's {fmt_num(domain.dt)}"
+        )
     d = core.design(spec, system, poles=poles, Z1=Z1, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1)
     return DiscreteDesign(d, domain, d.verification.schur)

@@ -33,6 +33,7 @@ among the solutions with margin at least ``CERTIFICATE_MARGIN_FRACTION`` of the 
 of least ‖T‖_F + tr R — strictly convex in T, so T is unique, and R is the least one that
 certifies it (Z2 = R⁻¹T then stays bounded: ‖Z2‖ ≈ 11 at n = 512, BENCH.md).
 """
+
 from __future__ import annotations
 
 from functools import partial
@@ -50,10 +51,36 @@ from .record import Residual, unit
 from .stabilisation import Stabilisation, StabilisationContext
 from .unknown_input import UnknownInputSpec
 
-__all__ = ["compressed", "reduced_blocks", "infeasibility_depth", "lmi_conditions", "SPEC", "LipschitzSpec", "LipschitzLMI", "design", "conditions", "lmi_blocks", "lmi_matrix", "lmi_condition",
-           "solve_lmi", "solve_lmi_for_gamma", "least_norm_certificate", "certificate_margin", "printed_lmi_conforms",
-           "max_feasible_gamma", "CERTIFICATE_MARGIN_FRACTION", "omega", "lmi_data", "lmi_variables",
-           "margin_constraints", "margin_problem", "solve_clarabel", "recheck", "lmi_decision", "SOLVER_ERROR"]
+__all__ = [
+    "compressed",
+    "reduced_blocks",
+    "infeasibility_depth",
+    "lmi_conditions",
+    "SPEC",
+    "LipschitzSpec",
+    "LipschitzLMI",
+    "design",
+    "conditions",
+    "lmi_blocks",
+    "lmi_matrix",
+    "lmi_condition",
+    "solve_lmi",
+    "solve_lmi_for_gamma",
+    "least_norm_certificate",
+    "certificate_margin",
+    "printed_lmi_conforms",
+    "max_feasible_gamma",
+    "CERTIFICATE_MARGIN_FRACTION",
+    "omega",
+    "lmi_data",
+    "lmi_variables",
+    "margin_constraints",
+    "margin_problem",
+    "solve_clarabel",
+    "recheck",
+    "lmi_decision",
+    "SOLVER_ERROR",
+]
 
 LMI_LABEL = "(5.20) derived"
 #: When the solver gives no answer at γ (Clarabel fails for γ of 1e8 on the robot), the LMI is
@@ -89,9 +116,12 @@ def lmi_matrix(R, T, beta1, beta2, F22, G2, P1, P2, gamma):
     m, n1, n2 = F22.shape[0], P1.shape[1], P2.shape[1]  # n1 = n2 = n unless P1, P2 are compressed()
     expr = isinstance(R, cp.Expression) or isinstance(T, cp.Expression)
     eye, zeros = (lambda k: np.eye(k)), (lambda a, b: np.zeros((a, b)))
-    X = R @ F22 + F22.T @ R - T @ G2 - G2.T @ T.T + gamma ** 2 * (beta1 + beta2) * eye(m)
-    rows = [[X, R @ P1, T @ P2], [P1.T @ R, -beta1 * eye(n1), zeros(n1, n2)],
-            [P2.T @ T.T, zeros(n2, n1), -beta2 * eye(n2)]]
+    X = R @ F22 + F22.T @ R - T @ G2 - G2.T @ T.T + gamma**2 * (beta1 + beta2) * eye(m)
+    rows = [
+        [X, R @ P1, T @ P2],
+        [P1.T @ R, -beta1 * eye(n1), zeros(n1, n2)],
+        [P2.T @ T.T, zeros(n2, n1), -beta2 * eye(n2)],
+    ]
     return cp.bmat(rows) if expr else np.block(rows)
 
 
@@ -117,12 +147,22 @@ def lmi_blocks(sk, factor, part, Omega, ops=None) -> dict:
     rt = part.r_tilde
     F, G, Sp, Pr = core.fg_blocks(sk, factor, rt, FloatOps() if ops is None else ops)
     L2, Psi2 = sk.extras["L"][rt:, :], sk.Psi[rt:, :]
-    return dict(F11=F[0][0], F12=F[0][1], F21=F[1][0], F22=F[1][1], G1=G[0], G2=G[1], P1=L2 - Psi2 @ Sp @ Omega,
-                P2=Pr @ Omega)
+    return dict(
+        F11=F[0][0], F12=F[0][1], F21=F[1][0], F22=F[1][1], G1=G[0], G2=G[1], P1=L2 - Psi2 @ Sp @ Omega, P2=Pr @ Omega
+    )
 
 
-def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True, certificate: str = "least-norm",
-              fraction: float = CERTIFICATE_MARGIN_FRACTION) -> dict:
+def solve_lmi(
+    F22,
+    G2,
+    P1,
+    P2,
+    gamma,
+    *,
+    depth: bool = True,
+    certificate: str = "least-norm",
+    fraction: float = CERTIFICATE_MARGIN_FRACTION,
+) -> dict:
     """Solve the derived LMI with cvxpy + Clarabel (module docstring); re-check by eigenvalues.
 
     Parameters
@@ -155,9 +195,21 @@ def solve_lmi(F22, G2, P1, P2, gamma, *, depth: bool = True, certificate: str = 
     """
     m, k = F22.shape[0], G2.shape[0]
     if m == 0:  # p − r̃ = 0: no e_1, so Condition C has nothing to constrain (Z2 is empty)
-        return dict(status="vacuous (p - r~ = 0: no e_1)", feasible=True, margin=float("inf"), vacuous=True,
-                    R=np.zeros((0, 0)), T=np.zeros((0, k)), beta1=1.0, beta2=1.0, Z2=np.zeros((0, k)),
-                    max_eig_M=None, min_eig_R=None, criterion="vacuous (no e_1)", certificate_margin=None)
+        return dict(
+            status="vacuous (p - r~ = 0: no e_1)",
+            feasible=True,
+            margin=float("inf"),
+            vacuous=True,
+            R=np.zeros((0, 0)),
+            T=np.zeros((0, k)),
+            beta1=1.0,
+            beta2=1.0,
+            Z2=np.zeros((0, k)),
+            max_eig_M=None,
+            min_eig_R=None,
+            criterion="vacuous (no e_1)",
+            certificate_margin=None,
+        )
     G2r, P1c, P2c, U = reduced_blocks(G2, P1, P2)
     reduced = partial(lmi_matrix, F22=F22, G2=G2r, P1=P1c, P2=P2c, gamma=gamma)
     prob, R, Tr, (b1, b2), t = margin_problem(reduced, m, U.shape[1], 2)
@@ -338,8 +390,11 @@ def lmi_variables(m: int, k: int, multipliers: int):
     """
     import cvxpy as cp
 
-    return (cp.Variable((m, m), symmetric=True), cp.Variable((m, k)),
-            tuple(cp.Variable(nonneg=True) for _ in range(multipliers)))
+    return (
+        cp.Variable((m, m), symmetric=True),
+        cp.Variable((m, k)),
+        tuple(cp.Variable(nonneg=True) for _ in range(multipliers)),
+    )
 
 
 def margin_constraints(R, M, multipliers, s) -> list:
@@ -443,11 +498,16 @@ def recheck(matrix, status, t: float, R, T, multipliers: dict) -> dict:
     eig_M = float(np.max(np.linalg.eigvalsh((Mn + Mn.T) / 2)))
     eig_R = float(np.min(np.linalg.eigvalsh(Rs)))
     scale = max(1.0, float(np.linalg.norm(Mn, 2)))
-    ok = (t > LMI_MARGIN and eig_M < -LMI_RECHECK_RTOL * scale and eig_R > LMI_RECHECK_RTOL
-          and min(multipliers.values()) > 0)
+    ok = (
+        t > LMI_MARGIN
+        and eig_M < -LMI_RECHECK_RTOL * scale
+        and eig_R > LMI_RECHECK_RTOL
+        and min(multipliers.values()) > 0
+    )
     Z2 = np.linalg.solve(Rs, T) if eig_R > 0 else None
-    return dict(status=status, feasible=bool(ok), margin=t, R=Rs, T=T, **multipliers, Z2=Z2, max_eig_M=eig_M,
-                min_eig_R=eig_R)
+    return dict(
+        status=status, feasible=bool(ok), margin=t, R=Rs, T=T, **multipliers, Z2=Z2, max_eig_M=eig_M, min_eig_R=eig_R
+    )
 
 
 def lmi_decision(sol: dict, label: str, text: str, multipliers, extra=(), *, depth: bool = True) -> Condition:
@@ -480,8 +540,9 @@ def lmi_decision(sol: dict, label: str, text: str, multipliers, extra=(), *, dep
         detail = f"solver status {sol['status']}: no solution"
     else:
         shown = [("max eig M", "max_eig_M"), ("min eig R", "min_eig_R")] + [(b, b) for b in multipliers] + list(extra)
-        detail = (f"solver status {sol['status']}, margin t = {fmt_num(sol['margin'], 3)}; re-checked: "
-                  + ", ".join(f"{name} = {fmt_num(sol[key], 3)}" for name, key in shown))
+        detail = f"solver status {sol['status']}, margin t = {fmt_num(sol['margin'], 3)}; re-checked: " + ", ".join(
+            f"{name} = {fmt_num(sol[key], 3)}" for name, key in shown
+        )
     if not depth:
         margin = None if sol.get("margin") is None else sol["margin"] / LMI_MARGIN
         reliable = margin is not None and abs(margin) >= LMI_RELIABLE_FACTOR
@@ -493,8 +554,9 @@ def lmi_decision(sol: dict, label: str, text: str, multipliers, extra=(), *, dep
         margin = None if d is None else d / LMI_MARGIN
         detail += "; infeasibility depth " + ("unknown (solver)" if d is None else fmt_num(d, 3))
         reliable = margin is not None and margin >= LMI_RELIABLE_FACTOR
-    return Condition(label, text, bool(sol["feasible"]), None, None, margin, detail, None, Role.LMI, Form.DECIDING,
-                     reliable)
+    return Condition(
+        label, text, bool(sol["feasible"]), None, None, margin, detail, None, Role.LMI, Form.DECIDING, reliable
+    )
 
 
 def lmi_condition(sol: dict, gamma: float) -> Condition:
@@ -510,8 +572,9 @@ def lmi_condition(sol: dict, gamma: float) -> Condition:
     -------
     Condition
     """
-    return lmi_decision(sol, LMI_LABEL, f"LMI of Condition C for the Lipschitz constant gamma = {fmt_num(gamma)}",
-                        ("beta1", "beta2"))
+    return lmi_decision(
+        sol, LMI_LABEL, f"LMI of Condition C for the Lipschitz constant gamma = {fmt_num(gamma)}", ("beta1", "beta2")
+    )
 
 
 def solve_lmi_for_gamma(F22, G2, P1, P2, gamma) -> dict:
@@ -545,9 +608,12 @@ def solve_lmi_for_gamma(F22, G2, P1, P2, gamma) -> dict:
         if low.get("margin") is None and low.get("depth") is None:
             continue
         if not low["feasible"] and lmi_condition(low, g0).reliable:
-            return {**low, "decided_at": g0,
-                    "status": f"infeasible at gamma0 = {fmt_num(g0, 3)} <= gamma (the solver failed at gamma; "
-                              f"infeasibility grows with gamma): {low['status']}"}
+            return {
+                **low,
+                "decided_at": g0,
+                "status": f"infeasible at gamma0 = {fmt_num(g0, 3)} <= gamma (the solver failed at gamma; "
+                f"infeasibility grows with gamma): {low['status']}",
+            }
         break
     return sol
 
@@ -571,11 +637,21 @@ class LipschitzLMI:
         cond = lmi_condition(sol, self.gamma)
         refuse_uncertified(cond, self.gamma)
         N22 = ctx.F22 - sol["Z2"] @ ctx.G2
-        cert = {k: sol[k] for k in ("R", "T", "beta1", "beta2", "max_eig_M", "min_eig_R", "criterion",
-                                    "certificate_margin")}
-        return Stabilisation("LMI (5.20) derived, cvxpy + Clarabel, re-checked by eigenvalues", sol["Z2"], N22, (),
-                             tuple(complex(z) for z in np.linalg.eigvals(N22)), (), str(sol["status"]),
-                             float(sol["margin"]), cert, cond)
+        cert = {
+            k: sol[k] for k in ("R", "T", "beta1", "beta2", "max_eig_M", "min_eig_R", "criterion", "certificate_margin")
+        }
+        return Stabilisation(
+            "LMI (5.20) derived, cvxpy + Clarabel, re-checked by eigenvalues",
+            sol["Z2"],
+            N22,
+            (),
+            tuple(complex(z) for z in np.linalg.eigvals(N22)),
+            (),
+            str(sol["status"]),
+            float(sol["margin"]),
+            cert,
+            cond,
+        )
 
 
 def refuse_uncertified(cond: Condition, gamma: float) -> None:
@@ -602,8 +678,11 @@ def refuse_uncertified(cond: Condition, gamma: float) -> None:
     if not cond.holds and not cond.reliable:
         raise NumericallyUnreliable(f"the LMI {LMI_LABEL} fails, but too narrowly to decide either way", cond)
     if not cond.holds:
-        raise NotCertified(f"not certified: (5.18a) and (5.18b) hold, but the LMI {LMI_LABEL} (sufficient only) has "
-                           f"no solution with margin for gamma = {fmt_num(gamma, 4)}", cond)
+        raise NotCertified(
+            f"not certified: (5.18a) and (5.18b) hold, but the LMI {LMI_LABEL} (sufficient only) has "
+            f"no solution with margin for gamma = {fmt_num(gamma, 4)}",
+            cond,
+        )
     if not cond.reliable:
         raise NumericallyUnreliable(f"the LMI {LMI_LABEL} is feasible only by a margin too small to trust", cond)
 
@@ -623,11 +702,15 @@ class LipschitzSpec(UnknownInputSpec):
     input_forms = ((("A", "B", "C", "L"), "from_matrices"),)
     scalar_keys = ("gamma",)
     error_definition = "e = z - z^, z = L x   (5.12)"
-    observer_equations = ("omega' = N omega + J y + P f([y; z^], u) + H u + Gamma sgn(e_y), H = P B   (5.2a)",
-                          "z^ = omega + E y   (5.2b)")
+    observer_equations = (
+        "omega' = N omega + J y + P f([y; z^], u) + H u + Gamma sgn(e_y), H = P B   (5.2a)",
+        "z^ = omega + E y   (5.2b)",
+    )
     surface_equation = "e_y = K_surface e = G y - K_surface z^; sliding surface e_y = 0   (5.3), (5.8)"
-    error_dynamics = ("[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 - Gamma1 sgn(e_y) + P_p f~, e_1' = N21 e_y + "
-                      "N22 e_1 + P_q f~, f~ = f([y; z]) - f([y; z^]), |f~| <= gamma |e|; Gamma1 = +sliding_gain I   (5.13)")
+    error_dynamics = (
+        "[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 - Gamma1 sgn(e_y) + P_p f~, e_1' = N21 e_y + "
+        "N22 e_1 + P_q f~, f~ = f([y; z]) - f([y; z^]), |f~| <= gamma |e|; Gamma1 = +sliding_gain I   (5.13)"
+    )
     reaching_label = "Condition 2 of Theorem 1 (Ch. 5)"
     legend_entries = {
         "N": ("observer state matrix (p x p)", "(5.2a); P A - N P - J C = 0 (Theorem 1, Condition 3)"),
@@ -651,17 +734,21 @@ class LipschitzSpec(UnknownInputSpec):
         """Theorem 1's Condition 3: P A − N P − J C = 0 and P − L + E C = 0; H = P B by (5.2a)."""
         N, J, H, E, P = (m[k] for k in ("N", "J", "H", "E", "P"))
         u = unit(s.L, np.hstack([s.A, s.B]))
-        return {"Condition 3a": Residual(((P, s.A), (-N, P), (-J, s.C)), u),
-                "Condition 3b": Residual(((P,), (-s.L,), (E, s.C)), unit(s.L)),
-                "(5.2a) H = P B": Residual(((H,), (-P, s.B)), u)}
+        return {
+            "Condition 3a": Residual(((P, s.A), (-N, P), (-J, s.C)), u),
+            "Condition 3b": Residual(((P,), (-s.L,), (E, s.C)), unit(s.L)),
+            "(5.2a) H = P B": Residual(((H,), (-P, s.B)), u),
+        }
 
     def strategy(self, system, *, poles=None, **options):
         """Condition C's LMI (pole placement does not account for the nonlinearity)."""
         from ..errors import InvalidSystem
 
         if poles is not None:
-            raise InvalidSystem("poles: the Lipschitz design chooses Z2 by the LMI of Condition C, not by placement "
-                                "(give Z2 to fix it yourself)")
+            raise InvalidSystem(
+                "poles: the Lipschitz design chooses Z2 by the LMI of Condition C, not by placement "
+                "(give Z2 to fix it yourself)"
+            )
         if system.dt is not None:  # discrete time: the Stein form of the same Lyapunov argument
             from .lipschitz_discrete import SteinLMI
 
@@ -701,8 +788,10 @@ def printed_lmi_conforms(p_minus_pt: int, r: int) -> tuple[bool, str]:
     (bool, str)
     """
     ok = 2 * r == p_minus_pt and r == p_minus_pt
-    why = (f"R F22 is {p_minus_pt}×{p_minus_pt}; G2ᵀ R needs G2ᵀ ({p_minus_pt}×{2 * r}) times R ({p_minus_pt}×{p_minus_pt}), "
-           f"conformable only if 2r = p − p̃; the identity is I_r = I_{r}, which needs r = p − p̃")
+    why = (
+        f"R F22 is {p_minus_pt}×{p_minus_pt}; G2ᵀ R needs G2ᵀ ({p_minus_pt}×{2 * r}) times R ({p_minus_pt}×{p_minus_pt}), "
+        f"conformable only if 2r = p − p̃; the identity is I_r = I_{r}, which needs r = p − p̃"
+    )
     return ok, why
 
 
@@ -765,8 +854,18 @@ def lmi_conditions(system: LipschitzSystem, rtol=None) -> list[Condition]:
     """
     b, rt = lmi_data(system, rtol)
     ok, why = printed_lmi_conforms(system.p - rt, system.r)
-    printed = Condition("(5.20) as printed", "LMI of Condition C as printed", False, None, None, None,
-                        ("not conformable: " if not ok else "") + why, None, Role.LMI, Form.PRINTED)
+    printed = Condition(
+        "(5.20) as printed",
+        "LMI of Condition C as printed",
+        False,
+        None,
+        None,
+        None,
+        ("not conformable: " if not ok else "") + why,
+        None,
+        Role.LMI,
+        Form.PRINTED,
+    )
     sol = solve_lmi_for_gamma(b["F22"], b["G2"], b["P1"], b["P2"], system.gamma)
     return [printed, lmi_condition(sol, system.gamma)]
 
@@ -826,8 +925,15 @@ def max_feasible_gamma(system: LipschitzSystem, *, hi: float = 1e3, rel: float =
         γ* (0 when no γ > 0 is feasible) and the number of LMI solves.
     """
     b, _ = lmi_data(system)
-    feasible = lambda g: solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], g, depth=False,  # noqa: E731
-                                   certificate="max-margin")["feasible"]
+    feasible = lambda g: solve_lmi(
+        b["F22"],
+        b["G2"],
+        b["P1"],
+        b["P2"],
+        g,
+        depth=False,  # noqa: E731
+        certificate="max-margin",
+    )["feasible"]
     lo, solves = 0.0, 0
     if feasible(hi):
         return hi, 1

@@ -9,6 +9,7 @@ Targets: ≤ 50 ms per solve and ≤ 1 s per bisection on the benchmark machine.
 
 This is a benchmark, not a test: timings depend on the machine and vary run to run.
 """
+
 from __future__ import annotations
 
 import time
@@ -61,14 +62,18 @@ def markdown(repeat: int = 10, bisections: int = 3) -> str:
     from ..examples import ch5_lipschitz as ex
     from . import lipschitz as lp
 
-    lines = ["## Chapter 5: the LMI of Condition C", "",
-             "`replication.observers.lipschitz.solve_lmi` (derived LMI, cvxpy + Clarabel, margin formulation, "
-             "re-check by eigenvalues) on the flexible-joint robot of the Chapter 5 example (n = 4, r = 2, p - p~ = 2: "
-             f"the LMI is 10 × 10 with 3 + 8 + 2 scalar unknowns). {repeat} solves per row; wall times in ms. "
-             "'Clarabel' is the solver's own time for one solve of the same problem (cvxpy's solver_stats): the "
-             "rest is cvxpy's canonicalisation.", "",
-             "| functional | gamma | feasible | margin t | min | median | max | Clarabel | target |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "## Chapter 5: the LMI of Condition C",
+        "",
+        "`replication.observers.lipschitz.solve_lmi` (derived LMI, cvxpy + Clarabel, margin formulation, "
+        "re-check by eigenvalues) on the flexible-joint robot of the Chapter 5 example (n = 4, r = 2, p - p~ = 2: "
+        f"the LMI is 10 × 10 with 3 + 8 + 2 scalar unknowns). {repeat} solves per row; wall times in ms. "
+        "'Clarabel' is the solver's own time for one solve of the same problem (cvxpy's solver_stats): the "
+        "rest is cvxpy's canonicalisation.",
+        "",
+        "| functional | gamma | feasible | margin t | min | median | max | Clarabel | target |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     worst_solve = 0.0
     for fn in ex.FUNCTIONALS:
         b, _ = lp.lmi_data(ex.robot(fn, ex.GAIN_PUBLISHED))
@@ -77,26 +82,43 @@ def markdown(repeat: int = 10, bisections: int = 3) -> str:
             ts = _times(lambda: holder.update(sol=lp.solve_lmi(b["F22"], b["G2"], b["P1"], b["P2"], g)), repeat)
             sol = holder["sol"]
             worst_solve = max(worst_solve, float(np.median(ts)))
-            lines.append(f"| {fn} | {g:g} | {'yes' if sol['feasible'] else 'no'} | {sol['margin']:.3g} | "
-                         f"{1e3 * min(ts):.1f} | {1e3 * float(np.median(ts)):.1f} | {1e3 * max(ts):.1f} | "
-                         f"{1e3 * _clarabel_share(b, g):.1f} | ≤ {1e3 * TARGET_SOLVE_S:.0f} |")
-    lines += ["", f"Bisection for gamma* (`max_feasible_gamma`), {bisections} runs per row; wall times in s.", "",
-              "| functional | search | gamma* | LMI solves | min | max | target |", "|---|---|---|---|---|---|---|"]
+            lines.append(
+                f"| {fn} | {g:g} | {'yes' if sol['feasible'] else 'no'} | {sol['margin']:.3g} | "
+                f"{1e3 * min(ts):.1f} | {1e3 * float(np.median(ts)):.1f} | {1e3 * max(ts):.1f} | "
+                f"{1e3 * _clarabel_share(b, g):.1f} | ≤ {1e3 * TARGET_SOLVE_S:.0f} |"
+            )
+    lines += [
+        "",
+        f"Bisection for gamma* (`max_feasible_gamma`), {bisections} runs per row; wall times in s.",
+        "",
+        "| functional | search | gamma* | LMI solves | min | max | target |",
+        "|---|---|---|---|---|---|---|",
+    ]
     worst_bis = 0.0
     for fn in ex.FUNCTIONALS:
         s = ex.robot(fn, ex.GAIN_PUBLISHED)
-        for label, kw in (("library default [0, 1000], rel 1e-3", {}),
-                          (f"as in the example [0, {ex.BISECTION_HI:g}], rel {ex.BISECTION_REL:g}",
-                           dict(hi=ex.BISECTION_HI, rel=ex.BISECTION_REL))):
+        for label, kw in (
+            ("library default [0, 1000], rel 1e-3", {}),
+            (
+                f"as in the example [0, {ex.BISECTION_HI:g}], rel {ex.BISECTION_REL:g}",
+                dict(hi=ex.BISECTION_HI, rel=ex.BISECTION_REL),
+            ),
+        ):
             holder = {}
             ts = _times(lambda: holder.update(r=lp.max_feasible_gamma(s, **kw)), bisections)
             g, n = holder["r"]
             worst_bis = max(worst_bis, max(ts))
-            lines.append(f"| {fn} | {label} | {g:.4f} | {n} | {min(ts):.3f} | {max(ts):.3f} | ≤ {TARGET_BISECTION_S:g} |")
+            lines.append(
+                f"| {fn} | {label} | {g:.4f} | {n} | {min(ts):.3f} | {max(ts):.3f} | ≤ {TARGET_BISECTION_S:g} |"
+            )
     ok = worst_solve <= TARGET_SOLVE_S and worst_bis <= TARGET_BISECTION_S
-    lines += ["", f"Targets {'met' if ok else 'NOT met'} on this machine: worst median solve "
-              f"{1e3 * worst_solve:.1f} ms (target {1e3 * TARGET_SOLVE_S:.0f} ms), slowest bisection {worst_bis:.3f} s "
-              f"(target {TARGET_BISECTION_S:g} s).", ""]
+    lines += [
+        "",
+        f"Targets {'met' if ok else 'NOT met'} on this machine: worst median solve "
+        f"{1e3 * worst_solve:.1f} ms (target {1e3 * TARGET_SOLVE_S:.0f} ms), slowest bisection {worst_bis:.3f} s "
+        f"(target {TARGET_BISECTION_S:g} s).",
+        "",
+    ]
     return "\n".join(lines + certificate_scale())
 
 
@@ -115,13 +137,18 @@ def certificate_scale() -> list[str]:
 
     spec = SPECS["lipschitz"]
     rng = np.random.default_rng([bench.SEED, len("lipschitz")])
-    lines = ["### The LMI certificate at scale", "",
-             "Planted Lipschitz systems of the design-cost table (same seed, p = 3, r~ = 1, r = n/2, gamma = 1e-3). "
-             "`core.design` with the certificate of the stated criterion (`lipschitz.least_norm_certificate`: least "
-             f"||T||_F + tr R among the solutions with {lp.CERTIFICATE_MARGIN_FRACTION:g} of the optimal margin), and "
-             "the maximum-margin point an interior-point solver returns (Z2 = R^-1 T given to the design). Verified: "
-             "the design's self-verification (residuals relative to the data, N22 Hurwitz).", "",
-             "| n | criterion | verified | ‖Z2‖₂ | certificate margin | LMI solve [s] |", "|---|---|---|---|---|---|"]
+    lines = [
+        "### The LMI certificate at scale",
+        "",
+        "Planted Lipschitz systems of the design-cost table (same seed, p = 3, r~ = 1, r = n/2, gamma = 1e-3). "
+        "`core.design` with the certificate of the stated criterion (`lipschitz.least_norm_certificate`: least "
+        f"||T||_F + tr R among the solutions with {lp.CERTIFICATE_MARGIN_FRACTION:g} of the optimal margin), and "
+        "the maximum-margin point an interior-point solver returns (Z2 = R^-1 T given to the design). Verified: "
+        "the design's self-verification (residuals relative to the data, N22 Hurwitz).",
+        "",
+        "| n | criterion | verified | ‖Z2‖₂ | certificate margin | LMI solve [s] |",
+        "|---|---|---|---|---|---|",
+    ]
     for n in bench.SIZES:
         pl = bench._planted("lipschitz", rng, n)
         if n not in SCALE_SIZES:
@@ -136,8 +163,10 @@ def certificate_scale() -> list[str]:
                 ok = "yes" if d.verification.ok else "NO"
             except NumericallyUnreliable as exc:
                 ok = "NO: " + " ".join(str(exc).split())[:90]
-            lines.append(f"| {n} | {sol['criterion']} | {ok} | {np.linalg.norm(sol['Z2'], 2):.3g} | "
-                         f"{sol['certificate_margin']:.3g} | {dt:.2f} |")
+            lines.append(
+                f"| {n} | {sol['criterion']} | {ok} | {np.linalg.norm(sol['Z2'], 2):.3g} | "
+                f"{sol['certificate_margin']:.3g} | {dt:.2f} |"
+            )
     return lines + [""]
 
 

@@ -35,6 +35,7 @@ problem is reduced first without changing its feasible set or its optimal t: T e
 through T [G2 P2] (T ↦ T U, U a basis of their column space) and [P1; Uᵀ P2] only through
 its Gram matrix (``lipschitz.compressed``), so the solver's matrix does not grow with n.
 """
+
 from __future__ import annotations
 
 from functools import partial
@@ -47,8 +48,15 @@ from ..formatting import fmt_num
 from .lipschitz import compressed, lmi_decision, margin_problem, recheck, reduced_blocks, solve_clarabel
 from .stabilisation import Stabilisation, StabilisationContext
 
-__all__ = ["STEIN_LABEL", "stein_lmi_matrix", "solve_stein_lmi", "stein_condition", "stein_conditions", "SteinLMI",
-           "difference_bound"]
+__all__ = [
+    "STEIN_LABEL",
+    "stein_lmi_matrix",
+    "solve_stein_lmi",
+    "stein_condition",
+    "stein_conditions",
+    "SteinLMI",
+    "difference_bound",
+]
 
 STEIN_LABEL = "(5.20) Stein form"
 
@@ -79,9 +87,11 @@ def stein_lmi_matrix(R, T, beta, F22, G2, P1, P2, gamma):
     m, n = F22.shape[0], P1.shape[1]
     expr = isinstance(R, cp.Expression) or isinstance(T, cp.Expression) or isinstance(beta, cp.Expression)
     RN, RP = R @ F22 - T @ G2, R @ P1 - T @ P2
-    rows = [[-R + gamma ** 2 * beta * np.eye(m), np.zeros((m, n)), RN.T],
-            [np.zeros((n, m)), -beta * np.eye(n), RP.T],
-            [RN, RP, -R]]
+    rows = [
+        [-R + gamma**2 * beta * np.eye(m), np.zeros((m, n)), RN.T],
+        [np.zeros((n, m)), -beta * np.eye(n), RP.T],
+        [RN, RP, -R],
+    ]
     return cp.bmat(rows) if expr else np.block(rows)
 
 
@@ -111,9 +121,19 @@ def solve_stein_lmi(F22, G2, P1, P2, gamma) -> dict:
     """
     m, k = F22.shape[0], G2.shape[0]
     if m == 0:
-        return dict(status="vacuous (p - r~ = 0: no e_1)", feasible=True, margin=float("inf"), vacuous=True,
-                    R=np.zeros((0, 0)), T=np.zeros((0, k)), beta=1.0, Z2=np.zeros((0, k)), max_eig_M=None,
-                    min_eig_R=None, n22_radius=0.0)
+        return dict(
+            status="vacuous (p - r~ = 0: no e_1)",
+            feasible=True,
+            margin=float("inf"),
+            vacuous=True,
+            R=np.zeros((0, 0)),
+            T=np.zeros((0, k)),
+            beta=1.0,
+            Z2=np.zeros((0, k)),
+            max_eig_M=None,
+            min_eig_R=None,
+            n22_radius=0.0,
+        )
     G2r, P1c, P2c, U = _reduced(G2, P1, P2)
     reduced = partial(stein_lmi_matrix, F22=F22, G2=G2r, P1=P1c, P2=P2c, gamma=gamma)
     prob, R, Tr, (beta,), t = margin_problem(reduced, m, U.shape[1], 1)
@@ -162,8 +182,14 @@ def stein_condition(sol: dict, gamma: float) -> Condition:
     -------
     Condition
     """
-    return lmi_decision(sol, STEIN_LABEL, f"Stein-form LMI of Condition C (discrete time) for gamma = {fmt_num(gamma)}",
-                        ("beta",), (("spectral radius of N22", "n22_radius"),), depth=False)
+    return lmi_decision(
+        sol,
+        STEIN_LABEL,
+        f"Stein-form LMI of Condition C (discrete time) for gamma = {fmt_num(gamma)}",
+        ("beta",),
+        (("spectral radius of N22", "n22_radius"),),
+        depth=False,
+    )
 
 
 class SteinLMI:
@@ -205,17 +231,30 @@ class SteinLMI:
         sol = solve_stein_lmi(ctx.F22, ctx.G2, ctx.extras["P1"], ctx.extras["P2"], self.gamma)
         cond = stein_condition(sol, self.gamma)
         if not cond.holds:
-            raise NotCertified(f"not certified: (5.39) and (5.44) hold on |z| >= 1, but the Stein-form LMI "
-                               f"({STEIN_LABEL}, sufficient only) has no solution with margin for gamma = "
-                               f"{fmt_num(self.gamma)}: {cond.detail}", cond)
+            raise NotCertified(
+                f"not certified: (5.39) and (5.44) hold on |z| >= 1, but the Stein-form LMI "
+                f"({STEIN_LABEL}, sufficient only) has no solution with margin for gamma = "
+                f"{fmt_num(self.gamma)}: {cond.detail}",
+                cond,
+            )
         if not cond.reliable:
-            raise NumericallyUnreliable(f"the LMI {STEIN_LABEL} is feasible only by a margin too small to trust: "
-                                        f"{cond.detail}", cond)
+            raise NumericallyUnreliable(
+                f"the LMI {STEIN_LABEL} is feasible only by a margin too small to trust: {cond.detail}", cond
+            )
         N22 = ctx.F22 - sol["Z2"] @ ctx.G2
         cert = {k: sol[k] for k in ("R", "T", "beta", "max_eig_M", "min_eig_R")}
-        return Stabilisation("LMI (5.20) in Stein form, cvxpy + Clarabel, re-checked by eigenvalues", sol["Z2"], N22,
-                             (), tuple(complex(z) for z in np.linalg.eigvals(N22)), (), str(sol["status"]),
-                             float(sol["margin"]), cert, cond)
+        return Stabilisation(
+            "LMI (5.20) in Stein form, cvxpy + Clarabel, re-checked by eigenvalues",
+            sol["Z2"],
+            N22,
+            (),
+            tuple(complex(z) for z in np.linalg.eigvals(N22)),
+            (),
+            str(sol["status"]),
+            float(sol["margin"]),
+            cert,
+            cond,
+        )
 
 
 def stein_conditions(system, rtol=None) -> list[Condition]:

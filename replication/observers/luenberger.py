@@ -18,6 +18,7 @@ pair (Aᵀ, Cᵀ) (through :func:`replication.linalg.place_output_injection`); l
 is decided by the rank of the observability matrix (the corrected (2.7)), detectability
 by the PBH test at the closed-right-half-plane eigenvalues of A.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -32,8 +33,19 @@ from ..formatting import fmt_modes
 from ..simulate.first_order_hold import simulate_foh
 from ..tolerances import NEAR_AXIS_RTOL, POLE_RTOL, RELIABLE_MARGIN
 
-__all__ = ["LuenbergerObserver", "check_lti", "observability_matrix", "observability", "conditions", "design",
-           "error_trajectory", "linear_flow", "simulate", "ObservedRun", "detectability_condition"]
+__all__ = [
+    "LuenbergerObserver",
+    "check_lti",
+    "observability_matrix",
+    "observability",
+    "conditions",
+    "design",
+    "error_trajectory",
+    "linear_flow",
+    "simulate",
+    "ObservedRun",
+    "detectability_condition",
+]
 
 
 # ------------------------------------------------------------------ input checking
@@ -154,11 +166,29 @@ def conditions(A, C, rtol: float | None = None) -> list[Condition]:
     # (2.7) is printed with a typo (its third block lacks C'), hence Form.CORRECTED; the role
     # enum has no "pole assignability" member, so observability keeps the default role
     return [
-        Condition("(2.7)", "(C, A) observable: rank [C; CA; ...; CA^(n-1)] = n", obs.rank == n, obs.rank, n,
-                  obs.margin, obs.describe(), form=Form.CORRECTED, reliable=obs.margin >= RELIABLE_MARGIN),
-        Condition("(2.6)", "(C, A) detectable: some K makes A - K C Hurwitz", det.detectable, None, None,
-                  det.margin, f"closed-RHP eigenvalues of A: {fmt_modes(det.closed_rhp_eigenvalues)}{bad}",
-                  role=Role.DETECTABILITY, form=Form.DECIDING, reliable=det.reliable),
+        Condition(
+            "(2.7)",
+            "(C, A) observable: rank [C; CA; ...; CA^(n-1)] = n",
+            obs.rank == n,
+            obs.rank,
+            n,
+            obs.margin,
+            obs.describe(),
+            form=Form.CORRECTED,
+            reliable=obs.margin >= RELIABLE_MARGIN,
+        ),
+        Condition(
+            "(2.6)",
+            "(C, A) detectable: some K makes A - K C Hurwitz",
+            det.detectable,
+            None,
+            None,
+            det.margin,
+            f"closed-RHP eigenvalues of A: {fmt_modes(det.closed_rhp_eigenvalues)}{bad}",
+            role=Role.DETECTABILITY,
+            form=Form.DECIDING,
+            reliable=det.reliable,
+        ),
     ]
 
 
@@ -250,8 +280,10 @@ class LuenbergerObserver:
         """
         T = np.eye(self.A.shape[0])
         r25 = T @ self.A - self.F @ T - self.K @ self.C
-        return {"(2.5) with T = I": float(np.max(np.abs(r25))),
-                "poles": _spectrum_distance(self.achieved_poles, self.requested_poles)}
+        return {
+            "(2.5) with T = I": float(np.max(np.abs(r25))),
+            "poles": _spectrum_distance(self.achieved_poles, self.requested_poles),
+        }
 
 
 def _spectrum_distance(achieved, requested) -> float:
@@ -300,8 +332,7 @@ def design(A, C, *, B=None, poles=None, rtol: float | None = None) -> Luenberger
     conds = tuple(conditions(A, C, rtol))
     det = detectability_condition(conds)
     if not det.holds:
-        raise ObserverDoesNotExist(
-            f"(2.6): no K makes A - K C Hurwitz: (C, A) is not detectable ({det.detail})", det)
+        raise ObserverDoesNotExist(f"(2.6): no K makes A - K C Hurwitz: (C, A) is not detectable ({det.detail})", det)
     pl = linalg.place_output_injection(A, C, None if poles is None else list(poles), "A - K C (2.6)", rtol)
     obs = LuenbergerObserver(A, B, C, pl.Z, pl.requested, pl.achieved, pl.fixed_modes, conds, pl.method)
     _verify(obs)
@@ -321,7 +352,8 @@ def _verify_hurwitz_and_poles(F, achieved, requested, what: str) -> None:
     if miss > POLE_RTOL:
         raise ObserverDoesNotExist(
             f"{what}: achieved eigenvalues {fmt_modes(achieved)} miss the request {fmt_modes(requested)} "
-            f"by {miss:.2g} (relative; tolerance {POLE_RTOL:g})")
+            f"by {miss:.2g} (relative; tolerance {POLE_RTOL:g})"
+        )
     if F.shape[0] == 0:
         return
     worst = max(np.linalg.eigvals(F).real)
@@ -427,5 +459,5 @@ def simulate(obs: LuenbergerObserver, x0, xhat0, t, u=None, plant=None) -> Obser
     Acl = np.block([[Ap, np.zeros((Ap.shape[0], n))], [obs.K @ Cp, obs.F]])
     Bcl = np.vstack([Bp, obs.B])
     X = simulate_foh(Acl, Bcl, np.concatenate([np.asarray(x0, dtype=float), np.asarray(xhat0, dtype=float)]), t, u)
-    x, xhat = X[:, :Ap.shape[0]], X[:, Ap.shape[0]:]
+    x, xhat = X[:, : Ap.shape[0]], X[:, Ap.shape[0] :]
     return ObservedRun(t, x, xhat, x @ Cp.T)

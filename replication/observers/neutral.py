@@ -16,6 +16,7 @@ Choices the thesis leaves open:
 * L⁺ and Σ⁺: Moore–Penrose inverses.
 * Γ1 = −sliding_gain · I (step 10); sliding_gain = 1 unless given.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -78,14 +79,19 @@ class NeutralSpec(Spec):
     surface_name = "K"
     input_forms = ((("E", "A", "Ad", "F", "B", "C", "L"), "from_matrices"),)
     error_definition = "e = z^ - z, z = L x (the tilde L of (3.1d))   (3.2d)"
-    observer_equations = ("xi' = N xi + J y + Jd y(t - tau) + H u + Gamma sgn(e_y)   (3.2a)",
-                          "z^ = xi + M y   (3.2c)")
-    surface_equation = "e_y = K_surface e = K_surface z^ - G y; sliding surface e_y = 0   (3.3), (3.12) with e of (3.2d)"
-    error_dynamics = ("[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 + Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
-                      "N_ij the blocks of Q N Q^T; Gamma1 = -sliding_gain I is stabilising   (3.21)")
-    no_discrete_form = ("the design works on the descriptor form (3.5), whose variable contains the derivative "
-                        "x~'(t), and the delay tau is not a number of samples; with a delay of d samples the discrete "
-                        "system is delay-free of order (d + 1) n: give that as KIND descriptor or darouach")
+    observer_equations = ("xi' = N xi + J y + Jd y(t - tau) + H u + Gamma sgn(e_y)   (3.2a)", "z^ = xi + M y   (3.2c)")
+    surface_equation = (
+        "e_y = K_surface e = K_surface z^ - G y; sliding surface e_y = 0   (3.3), (3.12) with e of (3.2d)"
+    )
+    error_dynamics = (
+        "[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 + Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
+        "N_ij the blocks of Q N Q^T; Gamma1 = -sliding_gain I is stabilising   (3.21)"
+    )
+    no_discrete_form = (
+        "the design works on the descriptor form (3.5), whose variable contains the derivative "
+        "x~'(t), and the delay tau is not a number of samples; with a delay of d samples the discrete "
+        "system is delay-free of order (d + 1) n: give that as KIND descriptor or darouach"
+    )
     reaching_label = "(3.20)"
     legend_entries = {
         "N": ("observer state matrix (p x p)", "(3.2a); N P E + J C - P A = 0 (3.16)"),
@@ -95,7 +101,10 @@ class NeutralSpec(Spec):
         "M": ("feedthrough of y into the estimate", "(3.2c) z^ = xi + M y; P E + M C = L (3.19)"),
         "P": ("Theorem 1's P: xi - P E x -> 0 (descriptor form (3.5), x = [x~; x~'])", "(3.6a), (3.16)-(3.19)"),
         "T": ("T = J - N M, an unknown of (3.38)/(3.39)", "(3.33)"),
-        "K": ("the thesis' K: the sliding-surface selector [I 0] of (3.11), mapped to z (= K_surface)", "(3.3), (3.11)"),
+        "K": (
+            "the thesis' K: the sliding-surface selector [I 0] of (3.11), mapped to z (= K_surface)",
+            "(3.3), (3.11)",
+        ),
     }
 
     def unknowns(self, s):
@@ -111,10 +120,15 @@ class NeutralSpec(Spec):
         S1 = ops.pinv(Lx)  # (3.28): S = [L⁺, I − L⁺L]
         S2 = ops.eye(2 * n) - S1 @ Lx
         Z = ops.zeros
-        Sigma = block(ops, [[C @ Au @ S2, Z(r, 2 * n), C],
-                            [C @ S2, Z(r, 2 * n), Z(r, 2 * n)],
-                            [Ebar @ Au @ S2, -Ad, E],
-                            [Z(r, 2 * n), C, Z(r, 2 * n)]])  # (3.40a)
+        Sigma = block(
+            ops,
+            [
+                [C @ Au @ S2, Z(r, 2 * n), C],
+                [C @ S2, Z(r, 2 * n), Z(r, 2 * n)],
+                [Ebar @ Au @ S2, -Ad, E],
+                [Z(r, 2 * n), C, Z(r, 2 * n)],
+            ],
+        )  # (3.40a)
         Psi = ops.hstack(Lx @ Au @ S2, Z(p, 2 * n), Lx)  # (3.40b), (3.40c) stacked
         Phi = ops.vstack(C @ Au @ S1, C @ S1, Ebar @ Au @ S1, Z(r, p))  # (3.50) for S1 = [S11 S12]
         return Skeleton(Sigma, Psi, Lx @ Au @ S1, Phi, dict(B=d["B"]))
@@ -129,26 +143,39 @@ class NeutralSpec(Spec):
         E, A, Ad, C, L = d["E"], d["A"], d["Ad"], d["C"], d["L"]
         N, J, Jd, H, M, P = (m[k] for k in ("N", "J", "Jd", "H", "M", "P"))
         u = unit(s.L, np.hstack([s.A, s.Ad, s.F, s.B]), over=s.E)  # the size of P·(data): L/E times the data
-        return {"(3.16)": Residual(((N, P, E), (J, C), (-P, A)), u), "(3.17)": Residual(((Jd, C), (-P, Ad)), u),
-                "(3.18)": Residual(((H,), (-P, s.B)), u), "(3.19)": Residual(((P, E), (M, C), (-L,)), unit(s.L))}
+        return {
+            "(3.16)": Residual(((N, P, E), (J, C), (-P, A)), u),
+            "(3.17)": Residual(((Jd, C), (-P, Ad)), u),
+            "(3.18)": Residual(((H,), (-P, s.B)), u),
+            "(3.19)": Residual(((P, E), (M, C), (-L,)), unit(s.L)),
+        }
 
     def printed_conditions(self, s, part, *, exact, rtol):
         """Theorem 2 as printed ((3.24), (3.25), tilde matrices) and its descriptor forms
         ((3.42), (3.52))."""
         L2 = part.L2
         L2x = _exact_L2(s, part) if exact else None
-        out = theorem2_conditions(_tilde_blocks(s, L2, FloatOps()), None if L2x is None else
-                                  _tilde_blocks(s, L2x, ExactOps), ("(3.24)", "(3.25)"), "as printed, tilde matrices",
-                                  rtol=rtol)
-        out += theorem2_conditions(_descriptor_blocks(s, L2, FloatOps()), None if L2x is None else
-                                   _descriptor_blocks(s, L2x, ExactOps), ("(3.42)", "(3.52)"), "descriptor form",
-                                   rtol=rtol, forms=(Form.EQUIVALENT, Form.EQUIVALENT))
+        out = theorem2_conditions(
+            _tilde_blocks(s, L2, FloatOps()),
+            None if L2x is None else _tilde_blocks(s, L2x, ExactOps),
+            ("(3.24)", "(3.25)"),
+            "as printed, tilde matrices",
+            rtol=rtol,
+        )
+        out += theorem2_conditions(
+            _descriptor_blocks(s, L2, FloatOps()),
+            None if L2x is None else _descriptor_blocks(s, L2x, ExactOps),
+            ("(3.42)", "(3.52)"),
+            "descriptor form",
+            rtol=rtol,
+            forms=(Form.EQUIVALENT, Form.EQUIVALENT),
+        )
         return out
 
 
 def _exact_L2(s, part):
     Lx = core.exact_functional(s, part)
-    return None if Lx is None else Lx[part.r_tilde:, :]
+    return None if Lx is None else Lx[part.r_tilde :, :]
 
 
 def _tilde_blocks(s: NeutralSystem, L2, ops):
@@ -159,15 +186,23 @@ def _tilde_blocks(s: NeutralSystem, L2, ops):
     n, r, k = s.n, s.r, L2.shape[0]
     Z = ops.zeros
     I = ops.eye(n)
-    core_ = block(ops, [[C @ A, Z(r, n), Z(r, n), C],
-                        [C, Z(r, n), Z(r, n), Z(r, n)],
-                        [(E - I) @ A, -Ad, -F, E],
-                        [Z(r, n), C, Z(r, n), Z(r, n)]])
-    return dict(core=core_, L2A=block(ops, [[L2 @ A, Z(k, n), Z(k, n), L2]]),
-                L2row=block(ops, [[L2, Z(k, n), Z(k, n), Z(k, n)]]),
-                # (3.25) LHS first row: s·[L̃2 0 0 0] + [−L̃2Ã 0 0 −L̃2]
-                sX=block(ops, [[L2, Z(k, n), Z(k, n), Z(k, n)]]),
-                s0=block(ops, [[-L2 @ A, Z(k, n), Z(k, n), -L2]]))
+    core_ = block(
+        ops,
+        [
+            [C @ A, Z(r, n), Z(r, n), C],
+            [C, Z(r, n), Z(r, n), Z(r, n)],
+            [(E - I) @ A, -Ad, -F, E],
+            [Z(r, n), C, Z(r, n), Z(r, n)],
+        ],
+    )
+    return dict(
+        core=core_,
+        L2A=block(ops, [[L2 @ A, Z(k, n), Z(k, n), L2]]),
+        L2row=block(ops, [[L2, Z(k, n), Z(k, n), Z(k, n)]]),
+        # (3.25) LHS first row: s·[L̃2 0 0 0] + [−L̃2Ã 0 0 −L̃2]
+        sX=block(ops, [[L2, Z(k, n), Z(k, n), Z(k, n)]]),
+        s0=block(ops, [[-L2 @ A, Z(k, n), Z(k, n), -L2]]),
+    )
 
 
 def _descriptor_blocks(s: NeutralSystem, L2t, ops):
@@ -178,19 +213,33 @@ def _descriptor_blocks(s: NeutralSystem, L2t, ops):
     L2 = ops.hstack(ops.asmatrix(L2t), ops.zeros(ops.asmatrix(L2t).shape[0], n))
     k = L2.shape[0]
     Z = ops.zeros
-    core_ = block(ops, [[C @ Au, Z(r, 2 * n), C], [C, Z(r, 2 * n), Z(r, 2 * n)],
-                        [Ebar @ Au, -Ad, E], [Z(r, 2 * n), C, Z(r, 2 * n)]])
-    return dict(core=core_, L2A=block(ops, [[L2 @ Au, Z(k, 2 * n), L2]]),
-                L2row=block(ops, [[L2, Z(k, 2 * n), Z(k, 2 * n)]]),
-                sX=block(ops, [[L2, Z(k, 2 * n), Z(k, 2 * n)]]),
-                s0=block(ops, [[-L2 @ Au, Z(k, 2 * n), -L2]]))
+    core_ = block(
+        ops,
+        [[C @ Au, Z(r, 2 * n), C], [C, Z(r, 2 * n), Z(r, 2 * n)], [Ebar @ Au, -Ad, E], [Z(r, 2 * n), C, Z(r, 2 * n)]],
+    )
+    return dict(
+        core=core_,
+        L2A=block(ops, [[L2 @ Au, Z(k, 2 * n), L2]]),
+        L2row=block(ops, [[L2, Z(k, 2 * n), Z(k, 2 * n)]]),
+        sX=block(ops, [[L2, Z(k, 2 * n), Z(k, 2 * n)]]),
+        s0=block(ops, [[-L2 @ Au, Z(k, 2 * n), -L2]]),
+    )
 
 
 SPEC = NeutralSpec()
 
 
-def design(system: NeutralSystem, *, poles=None, Z1=None, Z2=None, tol=None, sliding_gain=None, Gamma1=None,
-           exact: bool = False):
+def design(
+    system: NeutralSystem,
+    *,
+    poles=None,
+    Z1=None,
+    Z2=None,
+    tol=None,
+    sliding_gain=None,
+    Gamma1=None,
+    exact: bool = False,
+):
     """The 10-step Design Algorithm of §3.3 (see :func:`replication.observers.core.design`).
 
     Parameters
@@ -210,8 +259,9 @@ def design(system: NeutralSystem, *, poles=None, Z1=None, Z2=None, tol=None, sli
         (3.41) (the solvable form of (3.24)) or (3.51) (of (3.25)) fails.
     InvalidSystem, NumericallyUnreliable
     """
-    d = core.design(SPEC, system, poles=poles, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1,
-                    exact=exact)
+    d = core.design(
+        SPEC, system, poles=poles, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1, exact=exact
+    )
     return d
 
 

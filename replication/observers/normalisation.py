@@ -28,6 +28,7 @@ user's data give no trustworthy answer, designs on it, and maps the observer bac
 so every Theorem 1 equation of the original holds exactly when it holds for the
 representative (and is verified again on the user's data).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -54,7 +55,7 @@ def power_of_two(x: float) -> float:
     if not (x > 0 and math.isfinite(x)):
         return 1.0
     m, e = math.frexp(x)  # x = m 2^e, m in [0.5, 1)
-    k = e if m >= 2 ** -0.5 else e - 1  # round(log2 x)
+    k = e if m >= 2**-0.5 else e - 1  # round(log2 x)
     return math.ldexp(1.0, -k)
 
 
@@ -99,15 +100,16 @@ class Normalisation:
     def trivial(self) -> bool:
         """Every factor is 1: the representative is the user's system itself."""
         ones = all(np.all(np.asarray(v) == 1.0) for v in self.other.values())
-        return bool(np.all(self.SL == 1.0) and np.all(self.SC == 1.0) and self.tau == 1.0 and self.rho == 1.0
-                    and ones)
+        return bool(np.all(self.SL == 1.0) and np.all(self.SC == 1.0) and self.tau == 1.0 and self.rho == 1.0 and ones)
 
     def describe(self) -> str:
         """The factors in one line (for the notes)."""
+
         def span(v):
             v = np.asarray(v, dtype=float).ravel()
             lo, hi = (int(round(math.log2(x))) for x in (v.min(), v.max())) if v.size else (0, 0)
             return f"2^{lo}" if lo == hi else f"2^{lo}..2^{hi}"
+
         parts = [f"L rows x {span(self.SL)}", f"C rows x {span(self.SC)}", f"time x {span([self.tau])}"]
         if self.rho != 1.0:
             parts.append(f"state equation x {span([self.rho])}")
@@ -141,13 +143,19 @@ class Normalisation:
         """
         iSL = 1.0 / self.SL
         Ltau = iSL[:, None] / self.tau
-        fwd = {"N": lambda M: Ltau * M * self.SL[None, :],
-               "J": lambda M: Ltau * M * self.SC[None, :], "Jd": lambda M: Ltau * M * self.SC[None, :],
-               "T": lambda M: Ltau * M * self.SC[None, :], "K": None,
-               "H": lambda M: Ltau * M, "Gamma": lambda M: Ltau * M,
-               "E": lambda M: iSL[:, None] * M * self.SC[None, :], "M": lambda M: iSL[:, None] * M * self.SC[None, :],
-               "P": lambda M: self.rho * iSL[:, None] * M,
-               "K_surface": lambda M: M * self.SL[None, :]}
+        fwd = {
+            "N": lambda M: Ltau * M * self.SL[None, :],
+            "J": lambda M: Ltau * M * self.SC[None, :],
+            "Jd": lambda M: Ltau * M * self.SC[None, :],
+            "T": lambda M: Ltau * M * self.SC[None, :],
+            "K": None,
+            "H": lambda M: Ltau * M,
+            "Gamma": lambda M: Ltau * M,
+            "E": lambda M: iSL[:, None] * M * self.SC[None, :],
+            "M": lambda M: iSL[:, None] * M * self.SC[None, :],
+            "P": lambda M: self.rho * iSL[:, None] * M,
+            "K_surface": lambda M: M * self.SL[None, :],
+        }
         feedthrough = d.spec.feedthrough
         out = {}
         for k, M in d.matrices.items():
@@ -161,12 +169,26 @@ class Normalisation:
         V = d.Q * self.SL[None, :]  # [e_y; e_1] = Q' S_L e
         st = d.stabilisation
         st_back = dataclasses.replace(
-            st, N22=st.N22 / self.tau, requested=tuple(z / self.tau for z in st.requested),
-            achieved=tuple(z / self.tau for z in st.achieved), fixed_modes=tuple(z / self.tau for z in st.fixed_modes))
-        note = (f"decided and designed on normalised data (powers of two: {self.describe()}), because the data as "
-                "given were not decided reliably; the blocks F11 ... Z2, Q and any LMI certificate refer to them")
-        return dataclasses.replace(d, system=system, matrices=out, Q=V, G=d.G * self.SC[None, :], stabilisation=st_back,
-                                   partition_orthogonal=False, notes=tuple(d.notes) + (note,))
+            st,
+            N22=st.N22 / self.tau,
+            requested=tuple(z / self.tau for z in st.requested),
+            achieved=tuple(z / self.tau for z in st.achieved),
+            fixed_modes=tuple(z / self.tau for z in st.fixed_modes),
+        )
+        note = (
+            f"decided and designed on normalised data (powers of two: {self.describe()}), because the data as "
+            "given were not decided reliably; the blocks F11 ... Z2, Q and any LMI certificate refer to them"
+        )
+        return dataclasses.replace(
+            d,
+            system=system,
+            matrices=out,
+            Q=V,
+            G=d.G * self.SC[None, :],
+            stabilisation=st_back,
+            partition_orthogonal=False,
+            notes=tuple(d.notes) + (note,),
+        )
 
 
 def normalise(spec, system) -> Normalisation:
@@ -187,8 +209,11 @@ def normalise(spec, system) -> Normalisation:
     SL, SC = _row_factors(system.L), _row_factors(system.C)
     sc = {"L": (SL, None), "C": (SC, None)}
     if kind == "neutral":
-        rho = power_of_two(_size(system.E, system.F)) if _size(system.E, system.F) else power_of_two(
-            _size(system.A, system.Ad))
+        rho = (
+            power_of_two(_size(system.E, system.F))
+            if _size(system.E, system.F)
+            else power_of_two(_size(system.A, system.Ad))
+        )
         tau = power_of_two(_size(system.A, system.Ad) / _size(system.E, system.F)) if _size(system.E, system.F) else 1.0
         r = np.full(system.n, rho)
         sc.update(E=(r, None), F=(r, None), A=(r * tau, None), Ad=(r * tau, None), B=(r * tau, None))
@@ -218,6 +243,11 @@ def _lipschitz(system) -> Normalisation:
     sc = {"A": (t, None), "B": (t, None), "C": (np.full(system.r, s), None), "L": (np.full(system.p, s), None)}
     gamma = system.gamma * tau / s
     norm = system.rescaled(sc, gamma=gamma)
-    return Normalisation(norm, np.full(system.p, s), np.full(system.r, s), tau, 1.0,
-                         {"gamma": np.array([tau / s])} if tau / s != 1.0 else {})
-
+    return Normalisation(
+        norm,
+        np.full(system.p, s),
+        np.full(system.r, s),
+        tau,
+        1.0,
+        {"gamma": np.array([tau / s])} if tau / s != 1.0 else {},
+    )

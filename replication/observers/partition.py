@@ -5,6 +5,7 @@ The thesis assumes the first r̃ rows of L already lie in the row space of C.  F
 other L an orthogonal Q is found such that the first r̃ rows of Q L do; the design is then
 carried out for the functional Q z and mapped back to z (``replication.observers.core``).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -92,5 +93,5 @@ def _rows_into_row_space(L, C, rtol):
     K = np.hstack([L.T, -C.T])
     _, _, Vt = np.linalg.svd(K)
     nk = K.shape[1] - linalg.rank_decision(K, rtol).rank
-    _, _, Wt = np.linalg.svd(Vt[K.shape[1] - nk:, :p])
+    _, _, Wt = np.linalg.svd(Vt[K.shape[1] - nk :, :p])
     return Wt

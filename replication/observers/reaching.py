@@ -26,6 +26,7 @@ open when it holds.  Here:
 The region is sufficient (a guarantee), not the exact basin: R is one choice of Lyapunov
 function.  It is unbounded when N11 = 0 and N12 = 0 (as in §3.4).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -79,24 +80,41 @@ class ReachingRegion:
 
     def summary(self) -> list[str]:
         """One or two lines for the text output."""
-        where = ("every initial error" if not np.isfinite(self.radius) else
-                 f"every initial error with |e(0)| < {fmt_num(self.radius, 4)}")
-        out = [f"{self.condition} holds, and e_y = 0 is reached and kept, from {where} (switching margin "
-               f"{fmt_num(self.switching_margin, 4)}; {self.lyapunov})."]
+        where = (
+            "every initial error"
+            if not np.isfinite(self.radius)
+            else f"every initial error with |e(0)| < {fmt_num(self.radius, 4)}"
+        )
+        out = [
+            f"{self.condition} holds, and e_y = 0 is reached and kept, from {where} (switching margin "
+            f"{fmt_num(self.switching_margin, 4)}; {self.lyapunov})."
+        ]
         if self.initial_error_bound is not None:
-            t = ("" if self.reaching_time is None else
-                 f"; with the design's gain t_s <= {fmt_num(self.reaching_time, 4)}")
-            out.append(f"for |e(0)| <= {fmt_num(self.initial_error_bound, 4)} a sliding gain > "
-                       f"{fmt_num(self.gain_needed, 4)} guarantees reaching{t}.")
+            t = (
+                ""
+                if self.reaching_time is None
+                else f"; with the design's gain t_s <= {fmt_num(self.reaching_time, 4)}"
+            )
+            out.append(
+                f"for |e(0)| <= {fmt_num(self.initial_error_bound, 4)} a sliding gain > "
+                f"{fmt_num(self.gain_needed, 4)} guarantees reaching{t}."
+            )
         return out
 
     def as_dict(self) -> dict:
         """JSON-ready fields (an unbounded radius is None)."""
-        return {"condition": self.condition, "radius": self.radius if np.isfinite(self.radius) else None,
-                "unbounded": not bool(np.isfinite(self.radius)), "switching_margin": self.switching_margin,
-                "growth": self.growth, "lyapunov": self.lyapunov, "initial_error_bound": self.initial_error_bound,
-                "sliding_gain_needed": self.gain_needed, "reaching_time_bound": self.reaching_time,
-                "summary": self.summary()}
+        return {
+            "condition": self.condition,
+            "radius": self.radius if np.isfinite(self.radius) else None,
+            "unbounded": not bool(np.isfinite(self.radius)),
+            "switching_margin": self.switching_margin,
+            "growth": self.growth,
+            "lyapunov": self.lyapunov,
+            "initial_error_bound": self.initial_error_bound,
+            "sliding_gain_needed": self.gain_needed,
+            "reaching_time_bound": self.reaching_time,
+            "summary": self.summary(),
+        }
 
 
 def switching_margin(B1: np.ndarray) -> float:
@@ -125,7 +143,7 @@ def _lyapunov_bound(d):
         if not cert or cert.get("max_eig_M") is None:
             return None
         R = np.asarray(cert["R"], dtype=float)
-        c = d.system.gamma ** 2 * (cert["beta1"] + cert["beta2"])
+        c = d.system.gamma**2 * (cert["beta1"] + cert["beta2"])
         return R, -float(cert["max_eig_M"]), float(c), "R from the LMI certificate, nonlinearity included"
     return _lyapunov(N22), 1.0, 0.0, "R solves N22^T R + R N22 = -I"
 
@@ -188,11 +206,11 @@ def reaching_region(d, initial_error_bound: float | None = None) -> ReachingRegi
         if not (ev[0] > 0 and mu > 0):
             return None
         kappa = _norm(R @ N21)
-        rho_star = (kappa + np.sqrt(kappa ** 2 + mu * c)) / mu  # per unit a = |e_y(0)|
+        rho_star = (kappa + np.sqrt(kappa**2 + mu * c)) / mu  # per unit a = |e_y(0)|
         bbar = np.sqrt(ev[-1] / ev[0]) * max(1.0, rho_star)  # per unit |e(0)| (a = b0 = 1)
     else:
         how, bbar = "no e_1 (p = r~)", 0.0
-    growth = _norm(N11) + _norm(N12) * bbar + gamma * _norm(Pp) * np.sqrt(1.0 + bbar ** 2)
+    growth = _norm(N11) + _norm(N12) * bbar + gamma * _norm(Pp) * np.sqrt(1.0 + bbar**2)
     if growth <= REACHING_ZERO_RTOL * max(1.0, _norm(Nb)):  # N11, N12 zero but for rounding (as in §3.4)
         growth = 0.0
     growth *= qn
@@ -202,8 +220,7 @@ def reaching_region(d, initial_error_bound: float | None = None) -> ReachingRegi
         need = float(initial_error_bound * growth)
         eta = delta - need
         t_s = float(initial_error_bound * qn / eta) if eta > 0 else None
-    return ReachingRegion(_label(d), delta, float(growth), float(radius), how, initial_error_bound, need, t_s,
-                          warnings)
+    return ReachingRegion(_label(d), delta, float(growth), float(radius), how, initial_error_bound, need, t_s, warnings)
 
 
 def unstable_mode_warnings(d) -> list[str]:
@@ -222,8 +239,10 @@ def unstable_mode_warnings(d) -> list[str]:
     bad = linalg.closed_rhp(np.linalg.eigvals(N), float(np.linalg.norm(N, 2)) if N.size else 1.0)
     if not bad:
         return []
-    return [f"N has eigenvalue(s) {fmt_modes(bad, 4)} with Re >= 0 outside N22: the error converges only while "
-            "the switching term keeps e_y = 0 (see reaching)"]
+    return [
+        f"N has eigenvalue(s) {fmt_modes(bad, 4)} with Re >= 0 outside N22: the error converges only while "
+        "the switching term keeps e_y = 0 (see reaching)"
+    ]
 
 
 def _label(d) -> str:

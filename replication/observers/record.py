@@ -9,6 +9,7 @@ certificate), the conditions the design evaluated, and its verification.  Its Th
 residuals are computed from the matrices whenever asked (:meth:`ObserverDesign.residuals`),
 never stored.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -18,8 +19,16 @@ import numpy as np
 
 from .stabilisation import Stabilisation
 
-__all__ = ["Verification", "ObserverDesign", "THESIS_NAMES", "Residual", "relative_residual", "forward_residual",
-           "measure", "unit"]
+__all__ = [
+    "Verification",
+    "ObserverDesign",
+    "THESIS_NAMES",
+    "Residual",
+    "relative_residual",
+    "forward_residual",
+    "measure",
+    "unit",
+]
 
 
 @dataclass(frozen=True)
@@ -190,8 +199,28 @@ def _thesis_name(name: str, doc: str) -> property:
 
 
 #: every name a design's ``matrices``, ``blocks`` or ``extras`` may hold (each is an attribute)
-THESIS_NAMES = ("N", "J", "Jd", "H", "M", "P", "T", "K", "E", "Gamma", "K_surface", "F11", "F12", "F21", "F22", "G1",
-                "G2", "Z1", "Z2", "Au")
+THESIS_NAMES = (
+    "N",
+    "J",
+    "Jd",
+    "H",
+    "M",
+    "P",
+    "T",
+    "K",
+    "E",
+    "Gamma",
+    "K_surface",
+    "F11",
+    "F12",
+    "F21",
+    "F22",
+    "G1",
+    "G2",
+    "Z1",
+    "Z2",
+    "Au",
+)
 
 
 @dataclass(frozen=True)
@@ -251,20 +280,23 @@ class ObserverDesign:
     # ------------------------------------------------ the matrices by their thesis names
     # (properties, so dir(), IDEs and the docs see them; a name the design's kind has not is an
     # AttributeError, so hasattr(d, "Jd") says whether the observer has a Jd)
-    N = _thesis_name("N", "The observer's state matrix: ẇ = N w + J y + H u + Γ sgn(·) ((2.78), (4.4)); "
-                          "every kind.")
+    N = _thesis_name("N", "The observer's state matrix: ẇ = N w + J y + H u + Γ sgn(·) ((2.78), (4.4)); every kind.")
     J = _thesis_name("J", "The gain on y in the observer's state equation; every kind.")
     Jd = _thesis_name("Jd", "The gain on the delayed output y(t − h) (Chapter 3, neutral).")
     H = _thesis_name("H", "The gain on u in the observer's state equation; every kind.")
     M = _thesis_name("M", "M of Theorem 1 (Chapters 3 and 6, neutral and descriptor).")
     P = _thesis_name("P", "P of Theorem 1 (P x is what the observer's state tracks); every kind.")
     T = _thesis_name("T", "T of Theorem 1 (Chapters 3 and 6, neutral and descriptor).")
-    K = _thesis_name("K", "K: the sliding-surface selector (3.11) in Chapters 3 and 6 (= ``K_surface``); the gain "
-                          "K = J − N E of (2.42) for the unknown-input, Darouach and Lipschitz kinds.")
+    K = _thesis_name(
+        "K",
+        "K: the sliding-surface selector (3.11) in Chapters 3 and 6 (= ``K_surface``); the gain "
+        "K = J − N E of (2.42) for the unknown-input, Darouach and Lipschitz kinds.",
+    )
     E = _thesis_name("E", "E of (4.5): the feedthrough ẑ = w + E y (unknown-input, Darouach and Lipschitz kinds).")
     Gamma = _thesis_name("Gamma", "Γ (p × r̃): the switching gain of the term Γ sgn(e_y), mapped to z; every kind.")
-    K_surface = _thesis_name("K_surface", "K of (3.11)/(4.11) mapped to z: the sliding variable is K_surface e; "
-                                          "every kind.")
+    K_surface = _thesis_name(
+        "K_surface", "K of (3.11)/(4.11) mapped to z: the sliding variable is K_surface e; every kind."
+    )
     F11 = _thesis_name("F11", "Block (1, 1) of F in the partitioned coordinates (3.13b)/(4.14); every kind.")
     F12 = _thesis_name("F12", "Block (1, 2) of F in the partitioned coordinates (3.13b)/(4.14); every kind.")
     F21 = _thesis_name("F21", "Block (2, 1) of F in the partitioned coordinates (3.13b)/(4.14); every kind.")
@@ -358,7 +390,7 @@ class ObserverDesign:
         col = 0
         for name, M in chans:
             if name == "y":
-                D[:, col:col + M.shape[1]] = self.matrices[self.spec.feedthrough]
+                D[:, col : col + M.shape[1]] = self.matrices[self.spec.feedthrough]
             col += M.shape[1]
         return self.matrices["N"], B, np.eye(p), D, [name for name, _ in chans]
 
@@ -414,7 +446,7 @@ class ObserverDesign:
 
         return reaching_region(self, initial_error_bound)
 
-    def with_matrices(self, **changes) -> "ObserverDesign":
+    def with_matrices(self, **changes) -> ObserverDesign:
         """The same design with some matrices replaced (e.g. a printed P, to evaluate the
         Theorem 1 residuals it leaves)."""
         return dataclasses.replace(self, matrices={**self.matrices, **changes})

@@ -21,6 +21,7 @@ remaining unit vectors when C selects states, else an orthonormal basis of ker C
 signs normalised), give C T⁻¹ = [I_m 0]; the blocks above are those of T A T⁻¹ and T B,
 and the state estimate is x̂ = T⁻¹ [y; z + L y].
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -32,12 +33,20 @@ from .. import linalg
 from ..conditions import Condition, Form, Role
 from ..errors import InvalidSystem, ObserverDoesNotExist
 from ..formatting import fmt_modes
-from ..tolerances import RELIABLE_MARGIN
 from ..simulate.first_order_hold import simulate_foh
+from ..tolerances import RELIABLE_MARGIN
 from .luenberger import _spectrum_distance, _verify_hurwitz_and_poles, check_lti, detectability_condition
 
-__all__ = ["Partition", "ReducedOrderObserver", "complement_rows", "partition", "conditions", "design", "simulate",
-           "ReducedRun"]
+__all__ = [
+    "Partition",
+    "ReducedOrderObserver",
+    "complement_rows",
+    "partition",
+    "conditions",
+    "design",
+    "simulate",
+    "ReducedRun",
+]
 
 
 def complement_rows(C, rtol: float | None = None) -> np.ndarray:
@@ -66,8 +75,10 @@ def complement_rows(C, rtol: float | None = None) -> np.ndarray:
     m, n = C.shape
     d = linalg.rank_decision(C, rtol)
     if d.rank != m:
-        raise InvalidSystem(f"(2.46b): C must have full row rank m = {m} so that y = [I_m 0] x in new coordinates; "
-                            f"measured {d.describe()}")
+        raise InvalidSystem(
+            f"(2.46b): C must have full row rank m = {m} so that y = [I_m 0] x in new coordinates; "
+            f"measured {d.describe()}"
+        )
     picked = [int(np.flatnonzero(r)[0]) for r in C if np.count_nonzero(r) == 1 and r[np.flatnonzero(r)[0]] == 1.0]
     if len(picked) == m and len(set(picked)) == m:
         rest = [j for j in range(n) if j not in picked]
@@ -153,18 +164,45 @@ def conditions(A, C, rtol: float | None = None) -> list[Condition]:
     P = partition(A, None, C, rtol)
     k = P.A22.shape[0]
     if k == 0:
-        return [Condition("(2.55)", "(A12, A22) observable (nothing unmeasured)", True, 0, 0, float("inf")),
-                Condition("(2.55)", "(A12, A22) detectable (nothing unmeasured)", True, None, None, float("inf"),
-                          role=Role.DETECTABILITY, form=Form.DECIDING)]
+        return [
+            Condition("(2.55)", "(A12, A22) observable (nothing unmeasured)", True, 0, 0, float("inf")),
+            Condition(
+                "(2.55)",
+                "(A12, A22) detectable (nothing unmeasured)",
+                True,
+                None,
+                None,
+                float("inf"),
+                role=Role.DETECTABILITY,
+                form=Form.DECIDING,
+            ),
+        ]
     obs = observability(P.A22, P.A12, rtol)
     det = linalg.detectability(P.A22, P.A12, rtol)
     bad = f"; unobservable closed-RHP modes {fmt_modes(det.unobservable)}" if det.unobservable else ""
     return [
-        Condition("(2.55)", "(A12, A22) observable: eig(A22 - L A12) assignable", obs.rank == k, obs.rank, k,
-                  obs.margin, obs.describe(), reliable=obs.margin >= RELIABLE_MARGIN),
-        Condition("(2.55)", "(A12, A22) detectable: some L makes A22 - L A12 Hurwitz", det.detectable, None, None,
-                  det.margin, f"closed-RHP eigenvalues of A22: {fmt_modes(det.closed_rhp_eigenvalues)}{bad}",
-                  role=Role.DETECTABILITY, form=Form.DECIDING, reliable=det.reliable),
+        Condition(
+            "(2.55)",
+            "(A12, A22) observable: eig(A22 - L A12) assignable",
+            obs.rank == k,
+            obs.rank,
+            k,
+            obs.margin,
+            obs.describe(),
+            reliable=obs.margin >= RELIABLE_MARGIN,
+        ),
+        Condition(
+            "(2.55)",
+            "(A12, A22) detectable: some L makes A22 - L A12 Hurwitz",
+            det.detectable,
+            None,
+            None,
+            det.margin,
+            f"closed-RHP eigenvalues of A22: {fmt_modes(det.closed_rhp_eigenvalues)}{bad}",
+            role=Role.DETECTABILITY,
+            form=Form.DECIDING,
+            reliable=det.reliable,
+        ),
     ]
 
 
@@ -242,9 +280,11 @@ class ReducedOrderObserver:
         P = self.partition
         # the error equation (2.55a)-(2.55c) requires x_u' − x̂_u' = F e for every state: with
         # x̂_u = z + L y this is A22 − L A12 − F = 0 and A21 − L A11 − G + F L = 0
-        return {"(2.55c)": float(np.max(np.abs(P.A22 - self.L @ P.A12 - self.F), initial=0.0)),
-                "(2.54b)": float(np.max(np.abs(P.A21 - self.L @ P.A11 + self.F @ self.L - self.G), initial=0.0)),
-                "poles": _spectrum_distance(self.achieved_poles, self.requested_poles)}
+        return {
+            "(2.55c)": float(np.max(np.abs(P.A22 - self.L @ P.A12 - self.F), initial=0.0)),
+            "(2.54b)": float(np.max(np.abs(P.A21 - self.L @ P.A11 + self.F @ self.L - self.G), initial=0.0)),
+            "poles": _spectrum_distance(self.achieved_poles, self.requested_poles),
+        }
 
 
 def design(A, B, C, *, poles=None, rtol: float | None = None) -> ReducedOrderObserver:
@@ -275,9 +315,12 @@ def design(A, B, C, *, poles=None, rtol: float | None = None) -> ReducedOrderObs
     conds = tuple(conditions(A, C, rtol))
     det = detectability_condition(conds)
     if not det.holds:
-        raise ObserverDoesNotExist(f"(2.55): no L makes A22 - L A12 Hurwitz: (A12, A22) is not detectable "
-                                   f"({det.detail})", det)
-    pl = linalg.place_output_injection(P.A22, P.A12, None if poles is None else list(poles), "A22 - L A12 (2.55c)", rtol)
+        raise ObserverDoesNotExist(
+            f"(2.55): no L makes A22 - L A12 Hurwitz: (A12, A22) is not detectable ({det.detail})", det
+        )
+    pl = linalg.place_output_injection(
+        P.A22, P.A12, None if poles is None else list(poles), "A22 - L A12 (2.55c)", rtol
+    )
     obs = ReducedOrderObserver(P, pl.Z, pl.requested, pl.achieved, pl.fixed_modes, conds, pl.method)
     _verify_hurwitz_and_poles(obs.F, obs.achieved_poles, obs.requested_poles, "(2.55c) A22 - L A12")
     return obs
@@ -318,15 +361,15 @@ def simulate(obs: ReducedOrderObserver, A, B, x0, z0, t, u=None) -> ReducedRun:
         Bad plant matrices, or times not increasing.
     """
     P = obs.partition
-    A, B, _ = check_lti(A, B, P.T[:P.m])
+    A, B, _ = check_lti(A, B, P.T[: P.m])
     n, k, q = A.shape[0], obs.F.shape[0], B.shape[1]
     t = np.asarray(t, dtype=float).reshape(-1)
-    Cm = P.T[:P.m]  # y = C x
+    Cm = P.T[: P.m]  # y = C x
     Acl = np.block([[A, np.zeros((n, k))], [obs.G @ Cm, obs.F]])
     Bcl = np.vstack([B, obs.H if q else np.zeros((k, 0))])
     X = simulate_foh(Acl, Bcl, np.concatenate([np.asarray(x0, dtype=float), np.asarray(z0, dtype=float)]), t, u)
     x, z = X[:, :n], X[:, n:]
     y = x @ Cm.T
     xhat = np.atleast_2d(obs.estimate(z, y)).reshape(t.size, n)
-    xu = (x @ P.T.T)[:, P.m:]
+    xu = (x @ P.T.T)[:, P.m :]
     return ReducedRun(t, x, z, xhat, xu - (z + y @ obs.L.T))

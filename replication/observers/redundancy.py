@@ -21,6 +21,7 @@ compressed when the functional does not ask for the component that enters nowher
 (L_d V2 = 0): :func:`compress_unknown_inputs`.  (In Ch. 4 dependent columns of D need no
 compression: the conditions see D only through its column space.)
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -34,12 +35,24 @@ from ..tolerances import RANK_RTOL, TINY
 
 sp = lazy_import("sympy")
 
-__all__ = ["OutputCompression", "Prepared", "prepare", "compress_outputs", "compress_unknown_inputs", "map_back",
-           "OUTPUT_GAINS"]
+__all__ = [
+    "OutputCompression",
+    "Prepared",
+    "prepare",
+    "compress_outputs",
+    "compress_unknown_inputs",
+    "map_back",
+    "OUTPUT_GAINS",
+]
 
 #: the observer matrices that multiply y, per KIND (X_user = X W); G is common to all
-OUTPUT_GAINS = {"darouach": ("J", "E", "K"), "neutral": ("J", "Jd", "M", "T"), "unknown-input": ("J", "E", "K"),
-                "lipschitz": ("J", "E", "K"), "descriptor": ("J", "M", "T")}
+OUTPUT_GAINS = {
+    "darouach": ("J", "E", "K"),
+    "neutral": ("J", "Jd", "M", "T"),
+    "unknown-input": ("J", "E", "K"),
+    "lipschitz": ("J", "E", "K"),
+    "descriptor": ("J", "M", "T"),
+}
 
 
 @dataclass(frozen=True)
@@ -66,10 +79,15 @@ class OutputCompression:
     def note(self) -> str:
         """One line for the design's notes."""
         r, k = self.C.shape[0], self.W.shape[0]
-        map_ = ("y_c = W y with W = U1^T (orthonormal rows, the left singular vectors of C)" if self.how == "orthogonal"
-                else "y_c = W y with W selecting independent rows of C (exact)")
-        return (f"redundant outputs: rank C = {k} < r = {r} ({self.rank.describe()}); designed for {map_}, and the "
-                "output gains multiplied by W so that the observer reads your y; verified with your C")
+        map_ = (
+            "y_c = W y with W = U1^T (orthonormal rows, the left singular vectors of C)"
+            if self.how == "orthogonal"
+            else "y_c = W y with W selecting independent rows of C (exact)"
+        )
+        return (
+            f"redundant outputs: rank C = {k} < r = {r} ({self.rank.describe()}); designed for {map_}, and the "
+            "output gains multiplied by W so that the observer reads your y; verified with your C"
+        )
 
 
 def compress_outputs(C, *, exact_C=None, rtol=None) -> OutputCompression | None:
@@ -99,8 +117,10 @@ def compress_outputs(C, *, exact_C=None, rtol=None) -> OutputCompression | None:
     if d.rank == 0:
         raise InvalidSystem("C: is zero, so the outputs measure nothing")
     if not d.reliable:
-        raise InvalidSystem(f"C: its rank is not decided reliably ({d.describe()}): are the outputs redundant? "
-                            "Remove or combine the near-duplicate sensors")
+        raise InvalidSystem(
+            f"C: its rank is not decided reliably ({d.describe()}): are the outputs redundant? "
+            "Remove or combine the near-duplicate sensors"
+        )
     if exact_C is not None:
         pivots = sp.Matrix(exact_C).T.rref()[1]
         if len(pivots) != d.rank:
@@ -108,7 +128,7 @@ def compress_outputs(C, *, exact_C=None, rtol=None) -> OutputCompression | None:
         W = np.eye(C.shape[0])[list(pivots)]
         return OutputCompression(W, C, d, "selection")
     U, _, _ = np.linalg.svd(C, full_matrices=False)
-    return OutputCompression(U[:, :d.rank].T.copy(), C, d, "orthogonal")
+    return OutputCompression(U[:, : d.rank].T.copy(), C, d, "orthogonal")
 
 
 def compress_unknown_inputs(D, W, L, rtol=None):
@@ -132,7 +152,7 @@ def compress_unknown_inputs(D, W, L, rtol=None):
     if q == 0 or dec.rank == q or dec.rank == 0 or not dec.reliable:
         return None
     _, _, Vt = np.linalg.svd(DW)
-    V1, V2 = Vt[:dec.rank].T, Vt[dec.rank:].T
+    V1, V2 = Vt[: dec.rank].T, Vt[dec.rank :].T
     Ld = np.asarray(L, dtype=float)[:, -q:]
     if np.linalg.norm(Ld @ V2) > RANK_RTOL * max(float(np.linalg.norm(Ld)), TINY):
         return None  # L asks for a part of d that the system never sees: left to the design, which refuses
@@ -208,19 +228,23 @@ def prepare(spec, factory: str, floats: dict, exact: dict | None = None) -> Prep
     use_exact = exact is not None and spec.kind != "lipschitz"
     C_ex = sp.Matrix.hstack(*[exact[k] for k in keys_C]) if use_exact else None
     comp = compress_outputs(C_user, exact_C=C_ex) if C_user.size else None
-    for k in (keys_C if comp is not None else ()):
+    for k in keys_C if comp is not None else ():
         mats[k] = (sp.Matrix(comp.W.astype(int)) * exact[k]) if use_exact else comp.W @ np.asarray(floats[k], float)
     note_d = None
     if six_one:
-        fl = {k: (np.asarray(mats[k], dtype=float) if k in ("Cbar", "W") else np.asarray(floats[k], dtype=float))
-              for k in ("D", "W", "L")}
+        fl = {
+            k: (np.asarray(mats[k], dtype=float) if k in ("Cbar", "W") else np.asarray(floats[k], dtype=float))
+            for k in ("D", "W", "L")
+        }
         if fl["D"].shape[1] > fl["W"].shape[0]:  # q > r: the (6.1) assumption r >= q fails unless d is redundant
             V1 = compress_unknown_inputs(fl["D"], fl["W"], fl["L"])
             if V1 is not None:
                 n = fl["D"].shape[0]
                 mats.update(D=fl["D"] @ V1, W=fl["W"] @ V1, L=np.hstack([fl["L"][:, :n], fl["L"][:, n:] @ V1]))
-                note_d = (f"redundant unknown inputs: [D; W] has rank {V1.shape[1]} < q = {fl['D'].shape[1]}; "
-                          "designed for d_c = V1^T d (V1 orthonormal; the rest of d enters nowhere)")
+                note_d = (
+                    f"redundant unknown inputs: [D; W] has rank {V1.shape[1]} < q = {fl['D'].shape[1]}; "
+                    "designed for d_c = V1^T d (V1 orthonormal; the rest of d enters nowhere)"
+                )
     if comp is None and note_d is None:
         return Prepared(build(**mats))
     system = build(**mats)
@@ -236,8 +260,11 @@ def _with_user_data(system, floats, C_user, six_one: bool):
     if six_one:
         n = np.asarray(floats["Abar"]).shape[0]
         D, L = np.asarray(floats["D"], dtype=float), np.asarray(floats["L"], dtype=float)
-        fields.update(E=np.hstack([np.eye(n), np.zeros((n, D.shape[1]))]), A=np.hstack([np.asarray(floats["Abar"],
-                      dtype=float), D]), L=L)
+        fields.update(
+            E=np.hstack([np.eye(n), np.zeros((n, D.shape[1]))]),
+            A=np.hstack([np.asarray(floats["Abar"], dtype=float), D]),
+            L=L,
+        )
     return dataclasses.replace(system, **fields)
 
 

@@ -24,6 +24,7 @@ Everything else — partition of L, the general solution, F and G, pole placemen
 assembly of N, the mapping back from Q z to z, the self-verification and the refusals —
 is the core's (:mod:`replication.observers.core`) and exists once.
 """
+
 from __future__ import annotations
 
 import re
@@ -234,23 +235,38 @@ class Spec:
 _BLOCKS = "an intermediate block of the design algorithm, in the partitioned coordinates Q z"
 #: the legend of the keys every chapter's ``observer`` has (the chapter adds its own matrices)
 COMMON_LEGEND = {
-    "Gamma": ("switching gain (p x r~): the term Gamma sgn(e_y) of the observer; Gamma = Q^T [Gamma1; 0]",
-              "step 10/11 of the Design Algorithm"),
-    "K_surface": ("sliding-surface selector (r~ x p): the sliding variables are e_y = K_surface e; "
-                  "K_surface L = G C", "(3.11), (4.11), (5.7), (6.11), mapped to z"),
+    "Gamma": (
+        "switching gain (p x r~): the term Gamma sgn(e_y) of the observer; Gamma = Q^T [Gamma1; 0]",
+        "step 10/11 of the Design Algorithm",
+    ),
+    "K_surface": (
+        "sliding-surface selector (r~ x p): the sliding variables are e_y = K_surface e; K_surface L = G C",
+        "(3.11), (4.11), (5.7), (6.11), mapped to z",
+    ),
     "G": ("L1 = G C: e_y is computed from y and z^ (see the surface equation)", "(3.10), (4.10), (5.6), (6.10)"),
-    "Q": ("the partition map [e_y; e_1] = Q e: an orthogonal change of functional (Q = I when L has the thesis' form, "
-          "first r~ rows in the row space of C); the blocks F11 ... Z2 refer to Q z. Not orthogonal when the notes say "
-          "the design was made on normalised data", "step 1 (partition of L)"),
-    "F11": (_BLOCKS, "N11 = F11 - Z1 G1"), "F12": (_BLOCKS, "N12 = F12 - Z1 G2"),
-    "F21": (_BLOCKS, "N21 = F21 - Z2 G1"), "F22": (_BLOCKS, "N22 = F22 - Z2 G2"),
+    "Q": (
+        "the partition map [e_y; e_1] = Q e: an orthogonal change of functional (Q = I when L has the thesis' form, "
+        "first r~ rows in the row space of C); the blocks F11 ... Z2 refer to Q z. Not orthogonal when the notes say "
+        "the design was made on normalised data",
+        "step 1 (partition of L)",
+    ),
+    "F11": (_BLOCKS, "N11 = F11 - Z1 G1"),
+    "F12": (_BLOCKS, "N12 = F12 - Z1 G2"),
+    "F21": (_BLOCKS, "N21 = F21 - Z2 G1"),
+    "F22": (_BLOCKS, "N22 = F22 - Z2 G2"),
     "G1": (_BLOCKS + ": G1 = (I - Sigma Sigma^+) Phi_1", "N11 = F11 - Z1 G1, N21 = F21 - Z2 G1"),
-    "G2": (_BLOCKS + ": G2 = (I - Sigma Sigma^+) Phi_2; N22 can be made Hurwitz iff (F22, G2) is detectable",
-           "N22 = F22 - Z2 G2"),
-    "Z1": ("free parameter of the first r~ rows of the general solution (zero unless given)",
-           "X1 = Psi1 Sigma^+ + Z1 (I - Sigma Sigma^+)"),
-    "Z2": ("free parameter of the last p - r~ rows: chosen to make N22 Hurwitz (pole placement, or the LMI in Ch. 5)",
-           "X2 = Psi2 Sigma^+ + Z2 (I - Sigma Sigma^+)"),
+    "G2": (
+        _BLOCKS + ": G2 = (I - Sigma Sigma^+) Phi_2; N22 can be made Hurwitz iff (F22, G2) is detectable",
+        "N22 = F22 - Z2 G2",
+    ),
+    "Z1": (
+        "free parameter of the first r~ rows of the general solution (zero unless given)",
+        "X1 = Psi1 Sigma^+ + Z1 (I - Sigma Sigma^+)",
+    ),
+    "Z2": (
+        "free parameter of the last p - r~ rows: chosen to make N22 Hurwitz (pole placement, or the LMI in Ch. 5)",
+        "X2 = Psi2 Sigma^+ + Z2 (I - Sigma Sigma^+)",
+    ),
 }
 
 
@@ -272,6 +288,7 @@ def difference_equations(lines) -> list[str]:
     -------
     list of str
     """
+
     def shift(m):
         return f"{m.group(1)}[k+1]" if m.group(2) else f"{m.group(1)}[k]"
 

@@ -13,6 +13,7 @@ core calls it with the chapter's F22, G2 (and whatever else the strategy needs, 
 All return the same record, :class:`Stabilisation`, which keeps what was asked for and
 what was achieved (as ``scipy.signal.place_poles``' result does).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -22,15 +23,24 @@ import numpy as np
 from .. import linalg
 from ..errors import InvalidSystem
 
-__all__ = ["Stabilisation", "StabilisationContext", "PolePlacement", "GivenZ2", "DEFAULT_POLES_RULE",
-           "DEFAULT_POLES_RULE_DISCRETE"]
+__all__ = [
+    "Stabilisation",
+    "StabilisationContext",
+    "PolePlacement",
+    "GivenZ2",
+    "DEFAULT_POLES_RULE",
+    "DEFAULT_POLES_RULE_DISCRETE",
+]
 
 #: The spectrum of N22 placed when no ``poles`` are given (``linalg.place_output_injection``).
-DEFAULT_POLES_RULE = ("the fixed modes of N22 (eigenvalues no Z2 can move) are kept and the movable ones placed "
-                      "at -1, -2, ..., -k")
+DEFAULT_POLES_RULE = (
+    "the fixed modes of N22 (eigenvalues no Z2 can move) are kept and the movable ones placed at -1, -2, ..., -k"
+)
 #: the same for a discrete-time system (``replication.domain.Domain.default_poles``)
-DEFAULT_POLES_RULE_DISCRETE = ("the fixed modes of N22 are kept and the movable ones placed at exp(-dt), exp(-2 dt), "
-                               "..., exp(-k dt) (the ZOH images of -1, -2, ..., -k)")
+DEFAULT_POLES_RULE_DISCRETE = (
+    "the fixed modes of N22 are kept and the movable ones placed at exp(-dt), exp(-2 dt), "
+    "..., exp(-k dt) (the ZOH images of -1, -2, ..., -k)"
+)
 
 
 @dataclass(frozen=True)
@@ -138,7 +148,9 @@ class GivenZ2:
         k = ctx.F22.shape[0]
         m = ctx.G2.shape[0] if ctx.G2.ndim == 2 else 0
         if self.Z2.shape != (k, m):
-            raise InvalidSystem(f"Z2: must be {k}x{m} (p - r~ rows, one column per row of Sigma), got "
-                                f"{self.Z2.shape[0]}x{self.Z2.shape[1] if self.Z2.ndim == 2 else 0}")
+            raise InvalidSystem(
+                f"Z2: must be {k}x{m} (p - r~ rows, one column per row of Sigma), got "
+                f"{self.Z2.shape[0]}x{self.Z2.shape[1] if self.Z2.ndim == 2 else 0}"
+            )
         N22 = ctx.F22 - self.Z2 @ ctx.G2
         return Stabilisation("given Z2", self.Z2, N22, (), linalg.sorted_spectrum(np.linalg.eigvals(N22)) if k else ())

@@ -17,6 +17,7 @@ the conditions (4.51)–(4.52) of Chapter 4's special case L = I without sliding
 D = 0 it is the full-order Luenberger observer of §2.2.1 (H = 0, T = I, F = A − K C).  It is
 the full-order baseline of the performance evaluation (:mod:`replication.evaluation`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -69,9 +70,11 @@ class UnknownInputObserver:
             ``T D`` (unknown input removed), ``F T + K C − T A`` (the state term), ``H C D − D``.
         """
         n = self.A.shape[0]
-        return {"T D": float(np.max(np.abs(self.T @ self.D), initial=0.0)),
-                "F T + K C - T A": float(np.max(np.abs(self.F @ self.T + self.K @ self.C - self.T @ self.A))),
-                "H C D - D": float(np.max(np.abs(self.H @ self.C @ self.D - self.D), initial=0.0)) if n else 0.0}
+        return {
+            "T D": float(np.max(np.abs(self.T @ self.D), initial=0.0)),
+            "F T + K C - T A": float(np.max(np.abs(self.F @ self.T + self.K @ self.C - self.T @ self.A))),
+            "H C D - D": float(np.max(np.abs(self.H @ self.C @ self.D - self.D), initial=0.0)) if n else 0.0,
+        }
 
 
 def conditions(A, C, D, rtol: float | None = None) -> list[Condition]:
@@ -92,15 +95,33 @@ def conditions(A, C, D, rtol: float | None = None) -> list[Condition]:
     A, D, C = check_lti(A, D, C, "(4.1)")
     dD, dCD = linalg.rank_decision(D, rtol), linalg.rank_decision(C @ D, rtol)
     margin = min(dD.margin, dCD.margin)
-    match = Condition("(4.51) matching", "rank(C D) = rank D (the unknown input can be removed)", dCD.rank == dD.rank,
-                      dCD.rank, dD.rank, margin, f"C D {dCD.describe()}; D {dD.describe()}",
-                      role=Role.SOLVABILITY, form=Form.DECIDING, reliable=margin >= RELIABLE_MARGIN)
+    match = Condition(
+        "(4.51) matching",
+        "rank(C D) = rank D (the unknown input can be removed)",
+        dCD.rank == dD.rank,
+        dCD.rank,
+        dD.rank,
+        margin,
+        f"C D {dCD.describe()}; D {dD.describe()}",
+        role=Role.SOLVABILITY,
+        form=Form.DECIDING,
+        reliable=margin >= RELIABLE_MARGIN,
+    )
     T = _projector(C, D, rtol)
     det = linalg.detectability(T @ A, C, rtol)
     bad = f"; unobservable closed-RHP modes {fmt_modes(det.unobservable)}" if det.unobservable else ""
-    detect = Condition("(4.52) detectability", "(C, T A) detectable, T = I - D (C D)^+ C", det.detectable, None, None,
-                       det.margin, f"closed-RHP eigenvalues of T A: {fmt_modes(det.closed_rhp_eigenvalues)}{bad}",
-                       role=Role.DETECTABILITY, form=Form.DECIDING, reliable=det.reliable)
+    detect = Condition(
+        "(4.52) detectability",
+        "(C, T A) detectable, T = I - D (C D)^+ C",
+        det.detectable,
+        None,
+        None,
+        det.margin,
+        f"closed-RHP eigenvalues of T A: {fmt_modes(det.closed_rhp_eigenvalues)}{bad}",
+        role=Role.DETECTABILITY,
+        form=Form.DECIDING,
+        reliable=det.reliable,
+    )
     return [match, detect]
 
 

@@ -23,6 +23,7 @@ no sliding part (L2 = L), Theorem 2 becomes the matching condition (4.51) and Th
 the condition (4.52) — printed with "n + m", which :func:`special_case_conditions`
 evaluates as printed and with n + q.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -59,8 +60,10 @@ class UnknownInputSpec(Spec):
     error_definition = "e = z - z^, z = L x   (4.6)"
     observer_equations = ("w' = N w + J y + H u + Gamma sgn(e_y)   (4.4)", "z^ = w + E y   (4.5)")
     surface_equation = "e_y = K_surface e = G y - K_surface z^; sliding surface e_y = 0   (4.7), (4.12)"
-    error_dynamics = ("[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 - Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
-                      "N_ij the blocks of Q N Q^T; Gamma1 = +sliding_gain I is stabilising   (4.21)")
+    error_dynamics = (
+        "[e_y; e_1] = Q e: e_y' = N11 e_y + N12 e_1 - Gamma1 sgn(e_y), e_1' = N21 e_y + N22 e_1, "
+        "N_ij the blocks of Q N Q^T; Gamma1 = +sliding_gain I is stabilising   (4.21)"
+    )
     reaching_label = "(4.20)"
     legend_entries = {
         "N": ("observer state matrix (p x p)", "(4.4); P A - N P - J C = 0 (4.17)"),
@@ -68,8 +71,10 @@ class UnknownInputSpec(Spec):
         "H": ("gain on the known input u", "(4.4); H = P B (4.18)"),
         "E": ("feedthrough of y into the estimate (an observer matrix, not a plant matrix)", "(4.5) z^ = w + E y"),
         "P": ("P = L - E C: w -> P x; P D = 0 decouples the unknown input", "(4.13), (4.17)-(4.19)"),
-        "K": ("K = J - N E, an unknown of (4.29c)/(4.38c); NOT the sliding-surface selector (that is K_surface)",
-              "(4.30), (4.39)"),
+        "K": (
+            "K = J - N E, an unknown of (4.29c)/(4.38c); NOT the sliding-surface selector (that is K_surface)",
+            "(4.30), (4.39)",
+        ),
     }
 
     def unknowns(self, s):
@@ -118,15 +123,25 @@ class UnknownInputSpec(Spec):
         N, J, H, E, P = (m[k] for k in ("N", "J", "H", "E", "P"))
         D = self.disturbance(s, FloatOps())
         u = unit(s.L, np.hstack([s.A, s.B, D]))  # the size of P·(data): L times the data
-        return {"(4.17)": Residual(((P, s.A), (-N, P), (-J, s.C)), u), "(4.18)": Residual(((H,), (-P, s.B)), u),
-                "(4.19)": Residual(((P, D),), u), "(4.13)": Residual(((P,), (-s.L,), (E, s.C)), unit(s.L))}
+        return {
+            "(4.17)": Residual(((P, s.A), (-N, P), (-J, s.C)), u),
+            "(4.18)": Residual(((H,), (-P, s.B)), u),
+            "(4.19)": Residual(((P, D),), u),
+            "(4.13)": Residual(((P,), (-s.L,), (E, s.C)), unit(s.L)),
+        }
 
     def printed_conditions(self, s, part, *, exact, rtol):
         """Theorem 2 (4.45) and Theorem 3 (4.48) as printed."""
         L2x = _exact_L2(s, part) if exact else None
         bx = None if L2x is None else self.theorem_blocks(s, L2x, ExactOps)
-        return theorem2_conditions(self.theorem_blocks(s, part.L2, FloatOps()), bx, (self.thesis_labels[Role.SOLVABILITY],
-                                   self.thesis_labels[Role.DETECTABILITY]), "as printed", rtol=rtol, domain=s.domain)
+        return theorem2_conditions(
+            self.theorem_blocks(s, part.L2, FloatOps()),
+            bx,
+            (self.thesis_labels[Role.SOLVABILITY], self.thesis_labels[Role.DETECTABILITY]),
+            "as printed",
+            rtol=rtol,
+            domain=s.domain,
+        )
 
     def theorem_blocks(self, s, L2, ops):
         """Row blocks of (4.45)/(4.48): core [CA CD; C 0], [L2 A, L2 D], [L2 0] and the pencil row."""
@@ -136,20 +151,34 @@ class UnknownInputSpec(Spec):
         L2 = ops.asmatrix(L2)
         k, r, q = L2.shape[0], C.shape[0], D.shape[1]
         Z = ops.zeros
-        return dict(core=block(ops, [[C @ A, C @ D], [C, Z(r, q)]]), L2A=ops.hstack(L2 @ A, L2 @ D),
-                    L2row=ops.hstack(L2, Z(k, q)), sX=ops.hstack(L2, Z(k, q)), s0=ops.hstack(-L2 @ A, -L2 @ D))
+        return dict(
+            core=block(ops, [[C @ A, C @ D], [C, Z(r, q)]]),
+            L2A=ops.hstack(L2 @ A, L2 @ D),
+            L2row=ops.hstack(L2, Z(k, q)),
+            sX=ops.hstack(L2, Z(k, q)),
+            s0=ops.hstack(-L2 @ A, -L2 @ D),
+        )
 
 
 def _exact_L2(s, part):
     Lx = core.exact_functional(s, part)
-    return None if Lx is None else Lx[part.r_tilde:, :]
+    return None if Lx is None else Lx[part.r_tilde :, :]
 
 
 SPEC = UnknownInputSpec()
 
 
-def design(system: UnknownInputSystem, *, poles=None, Z1=None, Z2=None, tol=None, sliding_gain=None, Gamma1=None,
-           exact: bool = False):
+def design(
+    system: UnknownInputSystem,
+    *,
+    poles=None,
+    Z1=None,
+    Z2=None,
+    tol=None,
+    sliding_gain=None,
+    Gamma1=None,
+    exact: bool = False,
+):
     """The 11-step Design Algorithm of §4.3 (see :func:`replication.observers.core.design`).
 
     Parameters
@@ -170,8 +199,9 @@ def design(system: UnknownInputSystem, *, poles=None, Z1=None, Z2=None, tol=None
         content of (4.48)) fails.
     InvalidSystem, NumericallyUnreliable
     """
-    return core.design(SPEC, system, poles=poles, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1,
-                       exact=exact)
+    return core.design(
+        SPEC, system, poles=poles, Z1=Z1, Z2=Z2, tol=tol, sliding_gain=sliding_gain, Gamma1=Gamma1, exact=exact
+    )
 
 
 def conditions(system: UnknownInputSystem, *, exact: bool = False, rtol=None) -> list[Condition]:
@@ -240,8 +270,9 @@ def special_case_conditions(system: UnknownInputSystem, rtol=None) -> list[Condi
         raise InvalidSystem("the special case of (4.51)-(4.52) is stated for L = I_n")
     b = SPEC.theorem_blocks(system, np.eye(n), FloatOps())
     bx = SPEC.theorem_blocks(system, sp.eye(n), ExactOps) if system.exact is not None else None
-    out = theorem2_conditions(b, bx, ("(4.45) with L2 = I", "(4.48) with L2 = I"), "special case L = L2 = I",
-                              rtol=rtol, domain=system.domain)
+    out = theorem2_conditions(
+        b, bx, ("(4.45) with L2 = I", "(4.48) with L2 = I"), "special case L = L2 = I", rtol=rtol, domain=system.domain
+    )
     C, D, A = system.C, system.D, system.A
     out.append(rank_equality("(4.51)", "matching condition Rank(CD) = Rank(D)", C @ D, D, rtol=rtol))
     X = np.block([[np.eye(n), np.zeros((n, q))], [np.zeros((system.r, n + q))]])
@@ -252,7 +283,9 @@ def special_case_conditions(system: UnknownInputSystem, rtol=None) -> list[Condi
         text = region_text(f"Rank [sI - A, D; C, 0] = {target} for all Re s >= 0", system.domain)
         c = crhp_rank_equality(label, text, X, Y, ref, **kw)
         if not c.reliable:  # settle it over the rationals (the float data, exactly)
-            Xe, Ye, Re = (sp.Matrix(M.shape[0], M.shape[1], [sp.Rational(float(v)) for v in M.flat]) for M in (X, Y, ref))
+            Xe, Ye, Re = (
+                sp.Matrix(M.shape[0], M.shape[1], [sp.Rational(float(v)) for v in M.flat]) for M in (X, Y, ref)
+            )
             c = crhp_rank_equality(label, text, X, Y, ref, X_exact=Xe, Y_exact=Ye, rhs_exact=Re, **kw)
         out.append(c)
     return out

@@ -28,6 +28,7 @@ block is the second one) and L = −L1 (:meth:`UtkinObserver.as_reduced_order`).
 Simulation uses :func:`replication.simulate.sliding.simulate_sliding` (implicit,
 Filippov-consistent), so ȳ stays at zero after the reaching time.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -40,10 +41,19 @@ from ..conditions import Condition
 from ..errors import InvalidSystem, ObserverDoesNotExist
 from ..simulate.sliding import SlidingResult, simulate_sliding
 from .luenberger import _verify_hurwitz_and_poles, check_lti, detectability_condition
-from .reduced_order import complement_rows, conditions as _ro_conditions
+from .reduced_order import complement_rows
+from .reduced_order import conditions as _ro_conditions
 
-__all__ = ["UtkinObserver", "observer_form_transform", "regular_form_transform", "conditions", "design",
-           "from_blocks", "simulate_error", "simulate_observer"]
+__all__ = [
+    "UtkinObserver",
+    "observer_form_transform",
+    "regular_form_transform",
+    "conditions",
+    "design",
+    "from_blocks",
+    "simulate_error",
+    "simulate_observer",
+]
 
 
 def observer_form_transform(C, rtol: float | None = None) -> np.ndarray:
@@ -91,8 +101,10 @@ def regular_form_transform(B, rtol: float | None = None) -> np.ndarray:
     B = linalg.as_float_matrix(B, "B (2.61)")
     n, m = B.shape
     if linalg.rank_decision(B, rtol).rank != m:
-        raise InvalidSystem(f"(2.60): rank(B) = m = {m} is assumed; measured {linalg.rank_decision(B, rtol).describe()}")
-    B1, B2 = B[:n - m], B[n - m:]
+        raise InvalidSystem(
+            f"(2.60): rank(B) = m = {m} is assumed; measured {linalg.rank_decision(B, rtol).describe()}"
+        )
+    B1, B2 = B[: n - m], B[n - m :]
     d = linalg.rank_decision(B2, rtol)
     if d.rank != m:
         raise InvalidSystem(f"(2.61): det(B2) != 0 is assumed; B2 has {d.describe()}")
@@ -266,13 +278,29 @@ def from_blocks(A11, A12, A21, A22, B1, B2, *, M, poles=None, rtol: float | None
     conds = tuple(conditions(Ab, Cb, rtol))
     det = detectability_condition(conds)
     if not det.holds:
-        raise ObserverDoesNotExist(f"(2.74): no L1 makes A11 + L1 A21 Hurwitz: (A21, A11) is not detectable "
-                                   f"({det.detail})", det)
+        raise ObserverDoesNotExist(
+            f"(2.74): no L1 makes A11 + L1 A21 Hurwitz: (A21, A11) is not detectable ({det.detail})", det
+        )
     A11, A21 = Ab[:k, :k], Ab[k:, :k]
     pl = linalg.place_output_injection(A11, A21, None if poles is None else list(poles), "A11 + L1 A21 (2.74)", rtol)
     T = np.eye(k + l) if T is None else np.asarray(T, dtype=float)
-    obs = UtkinObserver(T, l, A11, Ab[:k, k:], A21, Ab[k:, k:], Bb[:k], Bb[k:], -pl.Z, M, pl.requested,
-                        pl.achieved, pl.fixed_modes, conds, pl.method)
+    obs = UtkinObserver(
+        T,
+        l,
+        A11,
+        Ab[:k, k:],
+        A21,
+        Ab[k:, k:],
+        Bb[:k],
+        Bb[k:],
+        -pl.Z,
+        M,
+        pl.requested,
+        pl.achieved,
+        pl.fixed_modes,
+        conds,
+        pl.method,
+    )
     _verify_hurwitz_and_poles(obs.sliding_matrix, obs.achieved_poles, obs.requested_poles, "(2.74) A11 + L1 A21")
     return obs
 
@@ -332,8 +360,9 @@ def simulate_error(obs: UtkinObserver, x1bar0, ybar0, t_end: float, h: float) ->
     return simulate_sliding(obs.Abar, obs.Gamma, obs.K, X0, t_end, h)
 
 
-def simulate_observer(obs: UtkinObserver, y, u, xhat1_0, yhat0, t_end: float, h: float, *, y_many=None,
-                      u_many=None) -> SlidingResult:
+def simulate_observer(
+    obs: UtkinObserver, y, u, xhat1_0, yhat0, t_end: float, h: float, *, y_many=None, u_many=None
+) -> SlidingResult:
     """The observer (2.67)–(2.69) driven by measured y(t) and known u(t).
 
     Parameters
@@ -355,7 +384,9 @@ def simulate_observer(obs: UtkinObserver, y, u, xhat1_0, yhat0, t_end: float, h:
     """
     q = obs.B1.shape[1]
     w = None if (u is None or q == 0) else (lambda t: obs.Bbar @ np.asarray(u(t), dtype=float).reshape(q))
-    w_many = None if (w is None or u_many is None) else (lambda ts: np.asarray(u_many(ts)).reshape(len(ts), q) @ obs.Bbar.T)
+    w_many = (
+        None if (w is None or u_many is None) else (lambda ts: np.asarray(u_many(ts)).reshape(len(ts), q) @ obs.Bbar.T)
+    )
     c = lambda t: -np.asarray(y(t), dtype=float).reshape(obs.l)
     c_many = None if y_many is None else (lambda ts: -np.asarray(y_many(ts)).reshape(len(ts), obs.l))
     X0 = np.concatenate([np.asarray(xhat1_0, dtype=float).reshape(-1), np.asarray(yhat0, dtype=float).reshape(-1)])

@@ -11,6 +11,7 @@ Jacobian of the smooth part for the implicit methods, the same divergence stop a
 event, the same output grid (``t_eval``), and a wall-time budget enforced inside its
 right-hand side, so the benchmark cannot hang.
 """
+
 from __future__ import annotations
 
 import os
@@ -22,8 +23,16 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..tolerances import ODE_RTOL, REFERENCE_ATOL
-from .pmsm import (DIVERGENCE_BOUND, PRINTED_OBSERVER, T_BASE_S, DriveModel, DriveSetup, output_times,
-                   simulate_drive, sustained_sliding_from)
+from .pmsm import (
+    DIVERGENCE_BOUND,
+    PRINTED_OBSERVER,
+    T_BASE_S,
+    DriveModel,
+    DriveSetup,
+    output_times,
+    simulate_drive,
+    sustained_sliding_from,
+)
 
 __all__ = ["markdown", "run_case", "integrator_markdown", "own_steps_rows", "sliding_rows"]
 
@@ -45,9 +54,17 @@ def _ours(setup, initial_errors, rtol, atol):
     run = simulate_drive(setup, T_END_S, initial_errors=initial_errors, rtol=rtol, atol=atol)
     wall = time.perf_counter() - t0
     I = run.integration
-    return {"t": run.t_pu, "omega": run["omega"], "e_y": run["e_y"], "steps": I.n_steps,
-            "rhs": I.n_rhs, "jac": I.n_jac, "wall": wall, "status": "done" if np.isnan(run.diverged_at_s)
-            else f"stopped: diverged at {run.diverged_at_s * 1e3:.4g} ms", "run": run}
+    return {
+        "t": run.t_pu,
+        "omega": run["omega"],
+        "e_y": run["e_y"],
+        "steps": I.n_steps,
+        "rhs": I.n_rhs,
+        "jac": I.n_jac,
+        "wall": wall,
+        "status": "done" if np.isnan(run.diverged_at_s) else f"stopped: diverged at {run.diverged_at_s * 1e3:.4g} ms",
+        "run": run,
+    }
 
 
 def _ivp(setup, initial_errors, method, rtol, atol, grid):
@@ -71,20 +88,41 @@ def _ivp(setup, initial_errors, method, rtol, atol, grid):
     diverged.terminal = True
     kw = {} if method == "RK45" else {"jac": model.jac}
     try:
-        sol = solve_ivp(rhs, (0.0, grid[-1]), x0, method=method, rtol=rtol, atol=atol, t_eval=grid,
-                        events=diverged, **kw)
+        sol = solve_ivp(
+            rhs, (0.0, grid[-1]), x0, method=method, rtol=rtol, atol=atol, t_eval=grid, events=diverged, **kw
+        )
     except _OutOfTime:
-        return {"t": None, "steps": None, "rhs": calls["n"], "jac": None, "wall": time.perf_counter() - start,
-                "status": f"gave up after {BUDGET_S:g} s at t = {calls['t'] * T_BASE_S * 1e3:.4g} ms"}
+        return {
+            "t": None,
+            "steps": None,
+            "rhs": calls["n"],
+            "jac": None,
+            "wall": time.perf_counter() - start,
+            "status": f"gave up after {BUDGET_S:g} s at t = {calls['t'] * T_BASE_S * 1e3:.4g} ms",
+        }
     wall = time.perf_counter() - start
     y = sol.y
     sig = model.signals(sol.t, y.T)
-    status = "done" if sol.status == 0 else (f"stopped: diverged at {sol.t_events[0][0] * T_BASE_S * 1e3:.4g} ms"
-                                             if sol.status == 1 else
-                                             f"failed at t = {sol.t[-1] * T_BASE_S * 1e3:.4g} ms: {sol.message}")
+    status = (
+        "done"
+        if sol.status == 0
+        else (
+            f"stopped: diverged at {sol.t_events[0][0] * T_BASE_S * 1e3:.4g} ms"
+            if sol.status == 1
+            else f"failed at t = {sol.t[-1] * T_BASE_S * 1e3:.4g} ms: {sol.message}"
+        )
+    )
     # solve_ivp does not report its step count; with t_eval, sol.t are the output points
-    return {"t": sol.t, "omega": y[2], "e_y": sig["e_y"], "steps": None, "rhs": sol.nfev, "jac": sol.njev,
-            "wall": wall, "status": status}
+    return {
+        "t": sol.t,
+        "omega": y[2],
+        "e_y": sig["e_y"],
+        "steps": None,
+        "rhs": sol.nfev,
+        "jac": sol.njev,
+        "wall": wall,
+        "status": status,
+    }
 
 
 def run_case(observer: Mapping | None = None, *, decouple_with: str = "true", initial_errors=(0.005, 0.0055)) -> dict:
@@ -111,12 +149,21 @@ def run_case(observer: Mapping | None = None, *, decouple_with: str = "true", in
     rows.append(dict(method="ours, rtol = 1e-7 (scenario default)", **_ours(setup, initial_errors, 1e-7, 1e-9)))
     for method in ("RK45", "Radau", "BDF"):
         for rtol, atol in IVP_TOLS:
-            rows.append(dict(method=f"solve_ivp {method}, rtol = {rtol:g}",
-                             **_ivp(setup, initial_errors, method, rtol, atol, grid)))
+            rows.append(
+                dict(
+                    method=f"solve_ivp {method}, rtol = {rtol:g}",
+                    **_ivp(setup, initial_errors, method, rtol, atol, grid),
+                )
+            )
     for r in rows:
         _compare(r, ref, t_slide)
-    return {"rows": rows, "t_sliding_pu": t_slide, "ref_status": ref["status"],
-            "decouple_with": decouple_with, "initial_errors": tuple(initial_errors)}
+    return {
+        "rows": rows,
+        "t_sliding_pu": t_slide,
+        "ref_status": ref["status"],
+        "decouple_with": decouple_with,
+        "initial_errors": tuple(initial_errors),
+    }
 
 
 def _compare(r, ref, t_slide):
@@ -152,8 +199,17 @@ def _drive(observer, initial_errors):
 def _ours_own_steps(model, x0, t_end, rtol, atol):
     from .nonlinear_sliding import simulate_nonlinear_sliding
 
-    return simulate_nonlinear_sliding(model.rhs, model.Gamma, model.K, x0, t_end, jac=model.jac, rtol=rtol, atol=atol,
-                                      breakpoints=[b for b in model.breakpoints if b > 0])
+    return simulate_nonlinear_sliding(
+        model.rhs,
+        model.Gamma,
+        model.K,
+        x0,
+        t_end,
+        jac=model.jac,
+        rtol=rtol,
+        atol=atol,
+        breakpoints=[b for b in model.breakpoints if b > 0],
+    )
 
 
 def _median_wall(fn):
@@ -189,18 +245,36 @@ def own_steps_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.005
     def rhs(t, x):
         return model.rhs(t, x) + G * np.sign(K @ x)
 
-    ref = solve_ivp(rhs, (0.0, t_end), x0, method="Radau", rtol=ODE_RTOL, atol=REFERENCE_ATOL, jac=model.jac,
-                    dense_output=True)
+    ref = solve_ivp(
+        rhs, (0.0, t_end), x0, method="Radau", rtol=ODE_RTOL, atol=REFERENCE_ATOL, jac=model.jac, dense_output=True
+    )
     rows = []
     res, wall = _median_wall(lambda: _ours_own_steps(model, x0, t_end, rtol, atol))
-    rows.append({"method": f"ours, rtol = {rtol:g}", "steps": res.n_steps, "rhs": res.n_rhs, "jac": res.n_jac,
-                 "wall": wall, "error": _max_error(res.t, res.x.T, ref)})
+    rows.append(
+        {
+            "method": f"ours, rtol = {rtol:g}",
+            "steps": res.n_steps,
+            "rhs": res.n_rhs,
+            "jac": res.n_jac,
+            "wall": wall,
+            "error": _max_error(res.t, res.x.T, ref),
+        }
+    )
     for method in ("RK45", "Radau", "BDF", "LSODA"):
         kw = {} if method == "RK45" else {"jac": model.jac}
-        sol, wall = _median_wall(lambda method=method, kw=kw: solve_ivp(rhs, (0.0, t_end), x0, method=method,
-                                                                        rtol=rtol, atol=atol, **kw))
-        rows.append({"method": f"solve_ivp {method}, rtol = {rtol:g}", "steps": len(sol.t) - 1, "rhs": sol.nfev,
-                     "jac": sol.njev, "wall": wall, "error": _max_error(sol.t, sol.y, ref)})
+        sol, wall = _median_wall(
+            lambda method=method, kw=kw: solve_ivp(rhs, (0.0, t_end), x0, method=method, rtol=rtol, atol=atol, **kw)
+        )
+        rows.append(
+            {
+                "method": f"solve_ivp {method}, rtol = {rtol:g}",
+                "steps": len(sol.t) - 1,
+                "rhs": sol.nfev,
+                "jac": sol.njev,
+                "wall": wall,
+                "error": _max_error(sol.t, sol.y, ref),
+            }
+        )
     return {"rows": rows, "ref_rhs": ref.nfev, "ref_status": ref.status}
 
 
@@ -233,8 +307,16 @@ def sliding_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.0055)
     res, wall = _median_wall(lambda: _ours_own_steps(model, x0, t_end, 1e-7, 1e-9))
     onset = res.sliding_onset[0]
     after = res.t > onset
-    rows = [{"method": "ours, rtol = 1e-07", "steps": res.n_steps, "rhs": res.n_rhs, "wall": wall,
-             "ey_after": float(np.max(np.abs(res.s[after, 0]))) if after.any() else None, "status": "done"}]
+    rows = [
+        {
+            "method": "ours, rtol = 1e-07",
+            "steps": res.n_steps,
+            "rhs": res.n_rhs,
+            "wall": wall,
+            "ey_after": float(np.max(np.abs(res.s[after, 0]))) if after.any() else None,
+            "status": "done",
+        }
+    ]
     chosen = None
     for rtol, atol in RK45_SLIDING_TOLS:
         calls = {"n": 0}
@@ -249,14 +331,29 @@ def sliding_rows(observer: Mapping | None = None, initial_errors=(0.005, 0.0055)
         try:
             sol = solve_ivp(rhs, (0.0, t_end), x0, method="RK45", rtol=rtol, atol=atol)
         except _OutOfTime:
-            rows.append({"method": f"solve_ivp RK45, rtol = {rtol:g}", "steps": None, "rhs": calls["n"],
-                         "wall": time.perf_counter() - start, "ey_after": None,
-                         "status": f"gave up after {BUDGET_S:g} s"})
+            rows.append(
+                {
+                    "method": f"solve_ivp RK45, rtol = {rtol:g}",
+                    "steps": None,
+                    "rhs": calls["n"],
+                    "wall": time.perf_counter() - start,
+                    "ey_after": None,
+                    "status": f"gave up after {BUDGET_S:g} s",
+                }
+            )
             continue
         ey = np.abs(K @ sol.y)
         ey_after = float(np.max(ey[sol.t > onset])) if np.any(sol.t > onset) else None
-        rows.append({"method": f"solve_ivp RK45, rtol = {rtol:g}", "steps": len(sol.t) - 1, "rhs": sol.nfev,
-                     "wall": time.perf_counter() - start, "ey_after": ey_after, "status": "done"})
+        rows.append(
+            {
+                "method": f"solve_ivp RK45, rtol = {rtol:g}",
+                "steps": len(sol.t) - 1,
+                "rhs": sol.nfev,
+                "wall": time.perf_counter() - start,
+                "ey_after": ey_after,
+                "status": "done",
+            }
+        )
         if chosen is None and ey_after is not None and ey_after <= EY_TARGET:
             chosen = rows[-1]
     return {"rows": rows, "onset_pu": onset, "chosen": chosen, "ours": rows[0]}
@@ -271,37 +368,56 @@ def integrator_markdown() -> str:
         The markdown section for BENCH.md.
     """
     a = own_steps_rows()
-    lines = ["### The integrator at its own steps: the non-sliding run", "",
-             "Printed observer, true-speed decoupling, e_y(0) = 0.005, e_1(0) = 0.0055, 3 s. No output grid: every "
-             "method at the steps it chooses; its error is the largest |x − x_ref| over the states at its own output "
-             f"times, against one tight reference (solve_ivp Radau, rtol = {ODE_RTOL:g}, atol = {REFERENCE_ATOL:g}: "
-             f"{a['ref_rhs']} RHS evaluations). Wall time: median of {REPEAT} runs. With true-speed decoupling the "
-             "loop is linear between the sign's switchings, which the exponential integrator propagates exactly, so its "
-             "steps grow by the controller's largest factor.", "",
-             "| method | steps | RHS evaluations | Jacobians | wall time [s] | max abs(x − x_ref) |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "### The integrator at its own steps: the non-sliding run",
+        "",
+        "Printed observer, true-speed decoupling, e_y(0) = 0.005, e_1(0) = 0.0055, 3 s. No output grid: every "
+        "method at the steps it chooses; its error is the largest |x − x_ref| over the states at its own output "
+        f"times, against one tight reference (solve_ivp Radau, rtol = {ODE_RTOL:g}, atol = {REFERENCE_ATOL:g}: "
+        f"{a['ref_rhs']} RHS evaluations). Wall time: median of {REPEAT} runs. With true-speed decoupling the "
+        "loop is linear between the sign's switchings, which the exponential integrator propagates exactly, so its "
+        "steps grow by the controller's largest factor.",
+        "",
+        "| method | steps | RHS evaluations | Jacobians | wall time [s] | max abs(x − x_ref) |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in a["rows"]:
-        lines.append(f"| {r['method']} | {r['steps']} | {r['rhs']} | {_fmt(r['jac'], 'd')} | {r['wall']:.4f} | "
-                     f"{r['error']:.2e} |")
+        lines.append(
+            f"| {r['method']} | {r['steps']} | {r['rhs']} | {_fmt(r['jac'], 'd')} | {r['wall']:.4f} | "
+            f"{r['error']:.2e} |"
+        )
     b = sliding_rows()
     ours, chosen = b["ours"], b["chosen"]
-    lines += ["", "### A run that slides", "",
-              "The Chapter 4 design's observer (`ch4_drive.drive_observer`), true-speed decoupling, e_y(0) = 0.005, "
-              f"e_1(0) = 0.0055, 3 s: it reaches e_y = 0 and slides from t = {b['onset_pu'] * T_BASE_S * 1e3:.4g} ms "
-              f"to the end. RK45 gets np.sign and tolerances tightened until |e_y| ≤ {EY_TARGET:g} after the onset "
-              f"({BUDGET_S:g} s of wall time per run). Our e_y after the onset is the rounding of K x.", "",
-              "| method | steps | RHS evaluations | wall time [s] | max abs(e_y) after the onset | status |",
-              "|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "### A run that slides",
+        "",
+        "The Chapter 4 design's observer (`ch4_drive.drive_observer`), true-speed decoupling, e_y(0) = 0.005, "
+        f"e_1(0) = 0.0055, 3 s: it reaches e_y = 0 and slides from t = {b['onset_pu'] * T_BASE_S * 1e3:.4g} ms "
+        f"to the end. RK45 gets np.sign and tolerances tightened until |e_y| ≤ {EY_TARGET:g} after the onset "
+        f"({BUDGET_S:g} s of wall time per run). Our e_y after the onset is the rounding of K x.",
+        "",
+        "| method | steps | RHS evaluations | wall time [s] | max abs(e_y) after the onset | status |",
+        "|---|---|---|---|---|---|",
+    ]
     for r in b["rows"]:
-        lines.append(f"| {r['method']} | {_fmt(r['steps'], 'd')} | {r['rhs']} | {r['wall']:.3f} | "
-                     f"{_fmt(r['ey_after'], '.2e')} | {r['status']} |")
+        lines.append(
+            f"| {r['method']} | {_fmt(r['steps'], 'd')} | {r['rhs']} | {r['wall']:.3f} | "
+            f"{_fmt(r['ey_after'], '.2e')} | {r['status']} |"
+        )
     if chosen is not None:
-        lines += ["", f"RHS evaluations, RK45 at |e_y| ≤ {EY_TARGET:g} after the onset / ours: "
-                  f"{chosen['rhs'] / ours['rhs']:.1f} (target ≥ 10)."]
+        lines += [
+            "",
+            f"RHS evaluations, RK45 at |e_y| ≤ {EY_TARGET:g} after the onset / ours: "
+            f"{chosen['rhs'] / ours['rhs']:.1f} (target ≥ 10).",
+        ]
     else:
-        lines += ["", f"No RK45 tolerance tried held |e_y| ≤ {EY_TARGET:g} after the onset within its budget; the "
-                  f"largest count it spent is {max(r['rhs'] for r in b['rows'][1:])} evaluations, "
-                  f"{max(r['rhs'] for r in b['rows'][1:]) / ours['rhs']:.1f} times ours."]
+        lines += [
+            "",
+            f"No RK45 tolerance tried held |e_y| ≤ {EY_TARGET:g} after the onset within its budget; the "
+            f"largest count it spent is {max(r['rhs'] for r in b['rows'][1:])} evaluations, "
+            f"{max(r['rhs'] for r in b['rows'][1:]) / ours['rhs']:.1f} times ours.",
+        ]
     return "\n".join(lines + [""])
 
 
@@ -309,8 +425,12 @@ def _fmt(v, spec):
     return "—" if v is None else format(v, spec)
 
 
-def markdown(observer: Mapping | None = None, *, observer_label: str = "printed in §4.4.4",
-             cases=(("true", (0.005, 0.0055)), ("estimate", (0.005, 0.0055)))) -> str:
+def markdown(
+    observer: Mapping | None = None,
+    *,
+    observer_label: str = "printed in §4.4.4",
+    cases=(("true", (0.005, 0.0055)), ("estimate", (0.005, 0.0055))),
+) -> str:
     """The benchmark section: one table per configuration (decoupling, initial errors).
 
     Parameters
@@ -329,28 +449,43 @@ def markdown(observer: Mapping | None = None, *, observer_label: str = "printed 
     str
     """
     load0 = os.getloadavg()[0]
-    lines = ["## Benchmark: PMSM drive, 1 pu speed step over 3 s (§4.4.5)", "",
-             f"Machine: {platform.platform()}, Python {platform.python_version()}, load average {load0:.1f} (1 min) "
-             f"at the start: other sessions sharing the machine inflate the wall times. Observer: {observer_label}. "
-             f"solve_ivp gets np.sign in the right-hand side and {BUDGET_S:g} s of wall time per run. "
-             f"Reference: this integrator with rtol = {REF_RTOL:g}, atol = {REF_ATOL:g}. Δω is the largest "
-             "difference of the speed from the reference on the common output grid; max |e_y| is taken after "
-             "the reference run's last arrival on e_y = 0 (from which it slides to the end).", ""]
+    lines = [
+        "## Benchmark: PMSM drive, 1 pu speed step over 3 s (§4.4.5)",
+        "",
+        f"Machine: {platform.platform()}, Python {platform.python_version()}, load average {load0:.1f} (1 min) "
+        f"at the start: other sessions sharing the machine inflate the wall times. Observer: {observer_label}. "
+        f"solve_ivp gets np.sign in the right-hand side and {BUDGET_S:g} s of wall time per run. "
+        f"Reference: this integrator with rtol = {REF_RTOL:g}, atol = {REF_ATOL:g}. Δω is the largest "
+        "difference of the speed from the reference on the common output grid; max |e_y| is taken after "
+        "the reference run's last arrival on e_y = 0 (from which it slides to the end).",
+        "",
+    ]
     for dec, e0 in cases:
         res = run_case(observer, decouple_with=dec, initial_errors=e0)
         ts = res["t_sliding_pu"]
-        lines += [f"### Decoupling with the {'estimated' if dec == 'estimate' else 'true'} speed, "
-                  f"e_y(0) = {e0[0]:g}, e_1(0) = {e0[1]:g}", "",
-                  f"Reference run: {res['ref_status']}; sustained sliding from "
-                  f"{'never' if not np.isfinite(ts) else format(ts * T_BASE_S * 1e3, '.4g') + ' ms'}.", "",
-                  "| method | steps | RHS evaluations | Jacobians | wall time [s] | max abs(e_y) after sliding starts "
-                  "| max abs(Δω) [pu] | status |", "|---|---|---|---|---|---|---|---|"]
+        lines += [
+            f"### Decoupling with the {'estimated' if dec == 'estimate' else 'true'} speed, "
+            f"e_y(0) = {e0[0]:g}, e_1(0) = {e0[1]:g}",
+            "",
+            f"Reference run: {res['ref_status']}; sustained sliding from "
+            f"{'never' if not np.isfinite(ts) else format(ts * T_BASE_S * 1e3, '.4g') + ' ms'}.",
+            "",
+            "| method | steps | RHS evaluations | Jacobians | wall time [s] | max abs(e_y) after sliding starts "
+            "| max abs(Δω) [pu] | status |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
         for r in res["rows"]:
-            lines.append(f"| {r['method']} | {_fmt(r['steps'], 'd')} | {r['rhs']} | {_fmt(r['jac'], 'd')} | "
-                         f"{r['wall']:.3f} | {_fmt(r['ey_after'], '.2e')} | {_fmt(r['domega'], '.2e')} | "
-                         f"{r['status']} |")
+            lines.append(
+                f"| {r['method']} | {_fmt(r['steps'], 'd')} | {r['rhs']} | {_fmt(r['jac'], 'd')} | "
+                f"{r['wall']:.3f} | {_fmt(r['ey_after'], '.2e')} | {_fmt(r['domega'], '.2e')} | "
+                f"{r['status']} |"
+            )
         lines.append("")
-    lines += ["Steps of solve_ivp are not reported by scipy (with t_eval its output points are the grid). "
-              "Our integrator's steps include one stop at every output point of the grid "
-              "(``pmsm.output_times``), which dominates its step count.", "", integrator_markdown()]
+    lines += [
+        "Steps of solve_ivp are not reported by scipy (with t_eval its output points are the grid). "
+        "Our integrator's steps include one stop at every output point of the grid "
+        "(``pmsm.output_times``), which dominates its step count.",
+        "",
+        integrator_markdown(),
+    ]
     return "\n".join(lines)

@@ -58,6 +58,7 @@ gives e_y a gain 1/(1 − a) from d), and passing to limits superior in the band
 
 e_1 ends in a ball proportional to the band, and with σ = 0 the error tends to zero.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -66,8 +67,17 @@ import numpy as np
 
 from ..tolerances import ELL1_TAIL_FACTOR
 
-__all__ = ["ReachingLaw", "quasi_sliding_band", "reaching_steps", "ell1_gain", "UltimateBound", "ultimate_bound",
-           "error_injection", "DiscreteSlidingRun", "simulate_error"]
+__all__ = [
+    "ReachingLaw",
+    "quasi_sliding_band",
+    "reaching_steps",
+    "ell1_gain",
+    "UltimateBound",
+    "ultimate_bound",
+    "error_injection",
+    "DiscreteSlidingRun",
+    "simulate_error",
+]
 
 #: at most this many powers are summed (a Schur matrix with spectral radius 1 − 1e-4 needs
 #: ~1e5; beyond that the gain is reported as infinite, i.e. no bound is claimed)
@@ -99,7 +109,7 @@ class ReachingLaw:
             raise ValueError(f"reaching law: need 0 <= a <= 1 and step >= 0, got a = {self.a}, step = {self.step}")
 
     @classmethod
-    def gao(cls, q: float, eps: float, h: float) -> "ReachingLaw":
+    def gao(cls, q: float, eps: float, h: float) -> ReachingLaw:
         """Gao's law s[k+1] − s[k] = −q h s[k] − ε h sgn(s[k]) (0 ≤ q h ≤ 1).
 
         Parameters
@@ -324,15 +334,16 @@ class DiscreteSlidingRun:
 
     @property
     def ey(self) -> np.ndarray:
-        return self.e[:, :self.r_tilde]
+        return self.e[:, : self.r_tilde]
 
     @property
     def e1(self) -> np.ndarray:
-        return self.e[:, self.r_tilde:]
+        return self.e[:, self.r_tilde :]
 
 
-def simulate_error(N_blocks, r_tilde: int, law: ReachingLaw, e0, steps: int, *, decouple: bool = False,
-                   w=None) -> DiscreteSlidingRun:
+def simulate_error(
+    N_blocks, r_tilde: int, law: ReachingLaw, e0, steps: int, *, decouple: bool = False, w=None
+) -> DiscreteSlidingRun:
     """e[k+1] = N e[k] + v[k] + w[k] with v from :func:`error_injection`.
 
     Parameters

@@ -6,6 +6,7 @@ and its plant, simulated jointly, show the error dynamics of the thesis without 
 error.  Used by the classical baselines of Chapters 1–2 (``observers/luenberger.py``,
 ``observers/reduced_order.py``).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -34,9 +35,9 @@ def foh_step(A, B, h: float):
     """
     n, m = B.shape
     M = np.zeros((n + 2 * m, n + 2 * m))
-    M[:n, :n], M[:n, n:n + m], M[n:n + m, n + m:] = A * h, B * h, np.eye(m)
+    M[:n, :n], M[:n, n : n + m], M[n : n + m, n + m :] = A * h, B * h, np.eye(m)
     E = scipy.linalg.expm(M)
-    return E[:n, :n], E[:n, n:n + m], E[:n, n + m:]
+    return E[:n, :n], E[:n, n : n + m], E[:n, n + m :]
 
 
 def simulate_foh(A, B, x0, t, u=None) -> np.ndarray:

@@ -11,6 +11,7 @@ signals (measurement noise held over a sample), where the step is set by the sig
   component entering affinely (a Coulomb friction), classical RK4 with σ held over the step and
   σ_{k+1} solved implicitly by a fixed-point iteration on an affine model of x_j at the step's end.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,8 +22,18 @@ import scipy.linalg
 from ..tolerances import SIGN_INTERIOR
 from .sliding import solve_sign_inclusion
 
-__all__ = ["GL3_NODES", "GL3_WEIGHTS", "SURFACE_RTOL", "SIGMA_TOL", "SIGMA_MAX_ITER", "check_p_matrix",
-           "solve_sign2", "sign_pattern", "simulate_linear_sign", "simulate_rk4_sign"]
+__all__ = [
+    "GL3_NODES",
+    "GL3_WEIGHTS",
+    "SURFACE_RTOL",
+    "SIGMA_TOL",
+    "SIGMA_MAX_ITER",
+    "check_p_matrix",
+    "solve_sign2",
+    "sign_pattern",
+    "simulate_linear_sign",
+    "simulate_rk4_sign",
+]
 
 _nodes, _weights = np.polynomial.legendre.leggauss(3)
 #: 3-point Gauss-Legendre nodes and weights on [0, 1] (the quadrature of w over a step)
@@ -206,8 +217,7 @@ def _rk4_step(field, x, h, stage_args, sig):
     return [xi + h6 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4)]
 
 
-def simulate_rk4_sign(field, x0, stage_args, h: float, *, sign_index: int | None = None,
-                      sensitivity: float = 0.0):
+def simulate_rk4_sign(field, x0, stage_args, h: float, *, sign_index: int | None = None, sensitivity: float = 0.0):
     """x' = f(x, p(t), σ), σ ∈ Sgn(x_j) entering affinely, by classical RK4 with an implicit sign.
 
     σ is held over each step; σ_{k+1} ∈ Sgn(x_j(t_{k+1})) is solved by a fixed-point iteration on

@@ -12,6 +12,7 @@ Integration restarts at every multiple of τ because x' is in general discontinu
 there (at t = 0 the equation's x'(0+) differs from φ'(0−), and a neutral system does
 not smooth the jump: it reappears at τ, 2τ, … multiplied by Ẽ⁻¹F̃).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -84,8 +85,23 @@ class NeutralSolution:
         return cheb.chebval(p._u(t), p.cdx)
 
 
-def simulate_neutral(E, A, Ad, F, B, u, phi, dphi, tau: float, t_end: float, *, pieces: int = 8,
-                     degree: int = 24, rtol: float = DDE_RTOL, atol: float = DDE_ATOL) -> NeutralSolution:
+def simulate_neutral(
+    E,
+    A,
+    Ad,
+    F,
+    B,
+    u,
+    phi,
+    dphi,
+    tau: float,
+    t_end: float,
+    *,
+    pieces: int = 8,
+    degree: int = 24,
+    rtol: float = DDE_RTOL,
+    atol: float = DDE_ATOL,
+) -> NeutralSolution:
     """Solve (3.1a) on [0, t_end] by the method of steps (module docstring).
 
     Parameters

@@ -40,6 +40,7 @@ The first arrival on each surface is located inside the step as in ``sliding.py`
 σ held at its value before the step, s_i(τ) is a smooth function of the sub-step length
 τ (one exprb32 sub-step of length τ), and its root is found by ``scipy.optimize.brentq``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -117,7 +118,7 @@ def phi_functions(M: np.ndarray, kmax: int = 3) -> list[np.ndarray]:
     big = _phi_block(m, kmax).copy()
     big[:m, :m] = M
     E = scipy.linalg.expm(big)
-    return [E[:m, k * m:(k + 1) * m] for k in range(kmax + 1)]
+    return [E[:m, k * m : (k + 1) * m] for k in range(kmax + 1)]
 
 
 def _phi_block(m: int, kmax: int) -> np.ndarray:
@@ -127,7 +128,7 @@ def _phi_block(m: int, kmax: int) -> np.ndarray:
     if key not in _PHI_BLOCKS:
         big = np.zeros(((kmax + 1) * m, (kmax + 1) * m))
         for k in range(kmax):
-            big[k * m:(k + 1) * m, (k + 1) * m:(k + 2) * m] = np.eye(m)
+            big[k * m : (k + 1) * m, (k + 1) * m : (k + 2) * m] = np.eye(m)
         _PHI_BLOCKS[key] = big
     return _PHI_BLOCKS[key]
 
@@ -161,7 +162,7 @@ class _Problem:
         self.count["rhs"] += 1
         if not self.timed:
             return np.asarray(self.f_user(t, X), dtype=float).reshape(self.n)
-        return np.append(np.asarray(self.f_user(t, X[:self.n]), dtype=float).reshape(self.n), 1.0)
+        return np.append(np.asarray(self.f_user(t, X[: self.n]), dtype=float).reshape(self.n), 1.0)
 
     def J(self, t, X, F0):
         n = self.n
@@ -236,8 +237,7 @@ def _validate(Gamma, K, x0):
     x = np.asarray(x0, dtype=float).reshape(-1)
     n = x.size
     if Gamma.shape[0] != n or K.shape[1] != n or Gamma.shape[1] != K.shape[0]:
-        raise ValueError(f"shapes do not match: x0 {x.shape}, Gamma {Gamma.shape}, K {K.shape} "
-                         "(need Gamma n×k, K k×n)")
+        raise ValueError(f"shapes do not match: x0 {x.shape}, Gamma {Gamma.shape}, K {K.shape} (need Gamma n×k, K k×n)")
     if not (np.all(np.isfinite(Gamma)) and np.all(np.isfinite(K)) and np.all(np.isfinite(x))):
         raise ValueError("non-finite entries in Gamma, K or x0")
     return Gamma, K, x
@@ -268,7 +268,7 @@ class _Integrator:
         """(h³/12) (I − Γ (KΓ)⁺ K) J Γ σ': the cost of holding σ_eq constant over a step."""
         G, K = self.prob.Gamma, self.prob.K
         v = J0 @ (G @ dsig)
-        return hk ** 3 / 12.0 * (v - G @ (self.KG_pinv @ (K @ v)))
+        return hk**3 / 12.0 * (v - G @ (self.KG_pinv @ (K @ v)))
 
     def attempt(self, t, X, F0, J0, hk, t_seg, on, sigma, s_now, prev, st=None):
         """One trial step; returns a dict with kind 'reject' | 'event' | 'step'.
@@ -310,7 +310,7 @@ class _Integrator:
         self.n_passes += passes
         if not converged:
             if not self.fixed:
-                return {"kind": "reject", "err": 2.0 ** 3}  # halve the step
+                return {"kind": "reject", "err": 2.0**3}  # halve the step
             self.n_unconverged += 1
         interior = np.abs(sig_new) < 1 - SIGN_INTERIOR
         if slope is not None and np.any((slope != 0) & ~interior):
@@ -380,12 +380,29 @@ def _stops(t0, t_end, h, breakpoints, t_eval=()):
     return np.array(sorted(pts))
 
 
-def simulate_nonlinear_sliding(f, Gamma, K, x0, t_end: float, *, jac=None, c=None, t0: float = 0.0,
-                               h: float | None = None, rtol: float = 1e-6, atol: float = 1e-9,
-                               h0: float | None = None, h_max: float = np.inf, breakpoints=(), t_eval=(),
-                               time_dependent: bool = False, dfdt=None, stop_when=None,
-                               sigma_model: str = "linear",
-                               max_steps: int = 1_000_000) -> NonlinearSlidingResult:
+def simulate_nonlinear_sliding(
+    f,
+    Gamma,
+    K,
+    x0,
+    t_end: float,
+    *,
+    jac=None,
+    c=None,
+    t0: float = 0.0,
+    h: float | None = None,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    h0: float | None = None,
+    h_max: float = np.inf,
+    breakpoints=(),
+    t_eval=(),
+    time_dependent: bool = False,
+    dfdt=None,
+    stop_when=None,
+    sigma_model: str = "linear",
+    max_steps: int = 1_000_000,
+) -> NonlinearSlidingResult:
     """Integrate x' = f(t, x) + Γσ, σ ∈ Sgn(Kx + c(t)) from t0 to t_end (see the module).
 
     Parameters
@@ -485,8 +502,10 @@ def simulate_nonlinear_sliding(f, Gamma, K, x0, t_end: float, *, jac=None, c=Non
             n_rejected += 1
             h_try = hk * max(STEP_SHRINK_MIN, STEP_SAFETY * out["err"] ** (-1.0 / 3.0))
             if h_try < H_MIN_FRACTION * span:
-                raise ValueError(f"step size underflow at t = {t:.17g} (h = {h_try:.3g}): f is not smooth "
-                                 "between breakpoints, or the one-step problem has no solution")
+                raise ValueError(
+                    f"step size underflow at t = {t:.17g} (h = {h_try:.3g}): f is not smooth "
+                    "between breakpoints, or the one-step problem has no solution"
+                )
         if out["kind"] == "event":
             i = out["i"]
             t = t + out["tau"]
@@ -529,10 +548,22 @@ def simulate_nonlinear_sliding(f, Gamma, K, x0, t_end: float, *, jac=None, c=Non
     cnt = prob.count
     T, Xs, S, SG, ON = rec.arrays()
     return NonlinearSlidingResult(
-        T, Xs, S, SG, reaching_times=tuple(reach), on_surface=ON, sliding_onset=tuple(onset), n_steps=rec.n,
-        n_rejected=n_rejected, n_rhs=cnt["rhs"], n_jac=cnt["jac"], n_expm=cnt["expm"], n_events=integ.n_events,
-        n_sigma_passes=integ.n_passes, stats={"sigma_unconverged": integ.n_unconverged,
-                                                       "stopped_at": stopped})
+        T,
+        Xs,
+        S,
+        SG,
+        reaching_times=tuple(reach),
+        on_surface=ON,
+        sliding_onset=tuple(onset),
+        n_steps=rec.n,
+        n_rejected=n_rejected,
+        n_rhs=cnt["rhs"],
+        n_jac=cnt["jac"],
+        n_expm=cnt["expm"],
+        n_events=integ.n_events,
+        n_sigma_passes=integ.n_passes,
+        stats={"sigma_unconverged": integ.n_unconverged, "stopped_at": stopped},
+    )
 
 
 def _max_abs(v) -> float:
@@ -551,8 +582,11 @@ class _Recorder:
         self.n = 0
 
     def add(self, t, x, s, sigma, on):
-        self.T.append(t); self.X.append(x.copy()); self.S.append(s.copy())
-        self.SG.append(np.array(sigma, dtype=float)); self.ON.append(on.copy())
+        self.T.append(t)
+        self.X.append(x.copy())
+        self.S.append(s.copy())
+        self.SG.append(np.array(sigma, dtype=float))
+        self.ON.append(on.copy())
         self.n += 1
 
     def arrays(self):

@@ -58,6 +58,7 @@ Assumptions (the thesis leaves these open or is inconsistent):
 * The divergence stop (:data:`DIVERGENCE_BOUND`) is checked at step ends: the recorded stop
   time is the first step end past the bound, not an interpolated crossing.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -68,12 +69,37 @@ import numpy as np
 
 from .nonlinear_sliding import NonlinearSlidingResult, simulate_nonlinear_sliding
 
-__all__ = ["T_BASE_S", "PMSMParams", "NOMINAL", "TABLE_4_3", "PRINTED_OBSERVER", "ControllerGains",
-           "controller_gains", "linear_model", "observer_residuals", "DriveSetup", "DriveModel",
-           "DriveRun", "simulate_drive", "output_times", "convergence_fig4_2", "speed_step_fig4_3",
-           "load_step_fig4_5", "parameter_errors_fig4_7", "steady_state", "hold_speed", "rise_time", "overshoot",
-           "sustained_sliding_from", "reaching_condition_check", "crossing_time",
-           "speed_step_metrics", "load_step_metrics", "error_dynamics_fig4_2", "sliding_fraction"]
+__all__ = [
+    "T_BASE_S",
+    "PMSMParams",
+    "NOMINAL",
+    "TABLE_4_3",
+    "PRINTED_OBSERVER",
+    "ControllerGains",
+    "controller_gains",
+    "linear_model",
+    "observer_residuals",
+    "DriveSetup",
+    "DriveModel",
+    "DriveRun",
+    "simulate_drive",
+    "output_times",
+    "convergence_fig4_2",
+    "speed_step_fig4_3",
+    "load_step_fig4_5",
+    "parameter_errors_fig4_7",
+    "steady_state",
+    "hold_speed",
+    "rise_time",
+    "overshoot",
+    "sustained_sliding_from",
+    "reaching_condition_check",
+    "crossing_time",
+    "speed_step_metrics",
+    "load_step_metrics",
+    "error_dynamics_fig4_2",
+    "sliding_fraction",
+]
 
 #: Table 4.2: the time base, seconds per per-unit time (1/ω_base, ω_base = 942 rad/s).
 T_BASE_S = 0.00106
@@ -120,7 +146,7 @@ class PMSMParams:
         """Torque per q current, (3/2) n_p ψ_m (4.53c)."""
         return 1.5 * self.n_p * self.psi_m
 
-    def scaled(self, *, Rs: float = 1.0, Ld: float = 1.0, Lq: float = 1.0) -> "PMSMParams":
+    def scaled(self, *, Rs: float = 1.0, Ld: float = 1.0, Lq: float = 1.0) -> PMSMParams:
         """The same machine with R_s, L_d, L_q multiplied by the given factors (§4.4.5 ±10 %)."""
         return dataclasses.replace(self, Rs=self.Rs * Rs, Ld=self.Ld * Ld, Lq=self.Lq * Lq)
 
@@ -155,9 +181,7 @@ def linear_model(p: PMSMParams, n_d: float = 1e-4, n_q: float = 1e-4):
     -------
     dict of numpy arrays with keys ``A, B, C, D, L``
     """
-    A = np.array([[-p.Rs / p.Ld, 0.0, 0.0],
-                  [0.0, -p.Rs / p.Lq, -p.psi_m / p.Lq],
-                  [0.0, p.k_T / p.Jm, -p.Bm / p.Jm]])
+    A = np.array([[-p.Rs / p.Ld, 0.0, 0.0], [0.0, -p.Rs / p.Lq, -p.psi_m / p.Lq], [0.0, p.k_T / p.Jm, -p.Bm / p.Jm]])
     B = np.array([[1 / p.Ld, 0.0], [0.0, 1 / p.Lq], [0.0, 0.0]])
     C = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     D = np.array([[n_d], [n_q], [-1 / p.Jm]])
@@ -165,8 +189,9 @@ def linear_model(p: PMSMParams, n_d: float = 1e-4, n_q: float = 1e-4):
     return {"A": A, "B": B, "C": C, "D": D, "L": L}
 
 
-def observer_residuals(observer: Mapping, p: PMSMParams, n_d: float = 1e-4, n_q: float = 1e-4,
-                       D: np.ndarray | None = None) -> dict:
+def observer_residuals(
+    observer: Mapping, p: PMSMParams, n_d: float = 1e-4, n_q: float = 1e-4, D: np.ndarray | None = None
+) -> dict:
     """Theorem 1's constraints on a given observer: (4.17) PA − NP − JC, (4.18) PB − H, (4.19) PD.
 
     P = L − E C (4.13).  ``D`` overrides the model's D (e.g. the printed −0.0091).
@@ -204,8 +229,9 @@ class ControllerGains:
     speed_rule: str
 
 
-def controller_gains(model: PMSMParams, alpha: float = 2.0, alpha_s: float = 0.02,
-                     speed_rule: str = "imc") -> ControllerGains:
+def controller_gains(
+    model: PMSMParams, alpha: float = 2.0, alpha_s: float = 0.02, speed_rule: str = "imc"
+) -> ControllerGains:
     """IMC PI gains (Harnefors & Nee 1998, eq. (19)) for the bandwidths of §4.4.5.
 
     Parameters
@@ -233,11 +259,12 @@ def controller_gains(model: PMSMParams, alpha: float = 2.0, alpha_s: float = 0.0
     if speed_rule == "imc":
         kp_s, ki_s = alpha_s * model.Jm / kT, alpha_s * model.Bm / kT
     elif speed_rule == "pi_2alpha":
-        kp_s, ki_s = 2 * alpha_s * model.Jm / kT, alpha_s ** 2 * model.Jm / kT
+        kp_s, ki_s = 2 * alpha_s * model.Jm / kT, alpha_s**2 * model.Jm / kT
     else:
         raise ValueError(f"unknown speed_rule {speed_rule!r} (use 'imc' or 'pi_2alpha')")
-    return ControllerGains(alpha * model.Ld, alpha * model.Rs, alpha * model.Lq, alpha * model.Rs,
-                           kp_s, ki_s, alpha, alpha_s, speed_rule)
+    return ControllerGains(
+        alpha * model.Ld, alpha * model.Rs, alpha * model.Lq, alpha * model.Rs, kp_s, ki_s, alpha, alpha_s, speed_rule
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -357,16 +384,18 @@ class DriveModel:
         wd = w if self.true_dec else wh
         ud = udp - cm.Lq * wd * iq
         uq = uqp + cm.Ld * wd * idd
-        return np.array([
-            (-p.Rs * idd + w * p.Lq * iq + ud) / p.Ld + self.leak[0] * Tl,
-            (-p.Rs * iq - w * p.Ld * idd - p.psi_m * w + uq) / p.Lq + self.leak[1] * Tl,
-            (1.5 * p.n_p * (p.psi_m * iq - self.rel * (p.Lq - p.Ld) * idd * iq) - Tl - p.Bm * w) / p.Jm,
-            -g.ki_d * idd,
-            g.ki_q * (iqr - iq),
-            g.ki_s * es,
-            N11 * w1 + N12 * w2 + J11 * idd + J12 * iq + H11 * udp + H12 * uqp,
-            N21 * w1 + N22 * w2 + J21 * idd + J22 * iq + H21 * udp + H22 * uqp,
-        ])
+        return np.array(
+            [
+                (-p.Rs * idd + w * p.Lq * iq + ud) / p.Ld + self.leak[0] * Tl,
+                (-p.Rs * iq - w * p.Ld * idd - p.psi_m * w + uq) / p.Lq + self.leak[1] * Tl,
+                (1.5 * p.n_p * (p.psi_m * iq - self.rel * (p.Lq - p.Ld) * idd * iq) - Tl - p.Bm * w) / p.Jm,
+                -g.ki_d * idd,
+                g.ki_q * (iqr - iq),
+                g.ki_s * es,
+                N11 * w1 + N12 * w2 + J11 * idd + J12 * iq + H11 * udp + H12 * uqp,
+                N21 * w1 + N22 * w2 + J21 * idd + J22 * iq + H21 * udp + H22 * uqp,
+            ]
+        )
 
     def jac(self, t, x):
         """∂f/∂x, analytic: a constant part plus the products ω i, ω̂ i and i_d i_q of rows 0–2."""
@@ -409,8 +438,9 @@ class DriveModel:
         Jc[6:8] += np.outer(self.H[:, 0], d_udp) + np.outer(self.H[:, 1], d_uqp)
         self._jac_const = Jc
 
-    def initial_state(self, ey0: float = 0.0, e10: float = 0.0, plant_state=(0.0, 0.0, 0.0),
-                      controller_state=(0.0, 0.0, 0.0)) -> np.ndarray:
+    def initial_state(
+        self, ey0: float = 0.0, e10: float = 0.0, plant_state=(0.0, 0.0, 0.0), controller_state=(0.0, 0.0, 0.0)
+    ) -> np.ndarray:
         """x(0): the machine in ``plant_state``, the PI integrators ξ_d, ξ_q, ξ_s in
         ``controller_state`` (zero by default), ẑ(0) = z(0) − [e_y(0), e_1(0)]."""
         idd, iq, w = (float(v) for v in plant_state)
@@ -432,10 +462,23 @@ class DriveModel:
         uqp = g.kp_q * (iqr - iq) + xq
         p = self.p
         wd = w if self.true_dec else wh
-        return {"i_d": idd, "i_q": iq, "omega": w, "omega_hat": wh, "iq_hat": iqh, "e_y": iq - iqh,
-                "e_1": w - wh, "iq_ref": iqr, "ud_p": udp, "uq_p": uqp, "ud": udp - cm.Lq * wd * iq,
-                "uq": uqp + cm.Ld * wd * idd, "torque": 1.5 * p.n_p * (p.psi_m * iq - self.rel * (p.Lq - p.Ld) * idd * iq),
-                "speed_ref": r, "load": Tl}
+        return {
+            "i_d": idd,
+            "i_q": iq,
+            "omega": w,
+            "omega_hat": wh,
+            "iq_hat": iqh,
+            "e_y": iq - iqh,
+            "e_1": w - wh,
+            "iq_ref": iqr,
+            "ud_p": udp,
+            "uq_p": uqp,
+            "ud": udp - cm.Lq * wd * iq,
+            "uq": uqp + cm.Ld * wd * idd,
+            "torque": 1.5 * p.n_p * (p.psi_m * iq - self.rel * (p.Lq - p.Ld) * idd * iq),
+            "speed_ref": r,
+            "load": Tl,
+        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -491,9 +534,19 @@ def output_times(t_end: float, events=(0.0,)) -> np.ndarray:
     return np.array(out)
 
 
-def simulate_drive(setup: DriveSetup, t_end_s: float, *, initial_errors=(0.0, 0.0), plant_state=(0.0, 0.0, 0.0),
-                   controller_state=(0.0, 0.0, 0.0), rtol: float = SCENARIO_RTOL, atol: float = SCENARIO_ATOL, h_max: float = np.inf,
-                   h: float | None = None, divergence_bound: float = DIVERGENCE_BOUND) -> DriveRun:
+def simulate_drive(
+    setup: DriveSetup,
+    t_end_s: float,
+    *,
+    initial_errors=(0.0, 0.0),
+    plant_state=(0.0, 0.0, 0.0),
+    controller_state=(0.0, 0.0, 0.0),
+    rtol: float = SCENARIO_RTOL,
+    atol: float = SCENARIO_ATOL,
+    h_max: float = np.inf,
+    h: float | None = None,
+    divergence_bound: float = DIVERGENCE_BOUND,
+) -> DriveRun:
     """Run the closed loop of Fig. 4.1 from t = 0 to ``t_end_s`` seconds.
 
     Parameters
@@ -526,17 +579,38 @@ def simulate_drive(setup: DriveSetup, t_end_s: float, *, initial_errors=(0.0, 0.
         return abs(wh) > divergence_bound or abs(x[2] - wh) > divergence_bound
 
     t_end = t_end_s / T_BASE_S
-    res = simulate_nonlinear_sliding(model.rhs, model.Gamma, model.K, x0, t_end, jac=model.jac,
-                                     h=h, rtol=rtol, atol=atol, h_max=h_max, stop_when=diverged,
-                                     breakpoints=[b for b in model.breakpoints if b > 0],
-                                     t_eval=output_times(t_end, (0.0,) + model.breakpoints))
+    res = simulate_nonlinear_sliding(
+        model.rhs,
+        model.Gamma,
+        model.K,
+        x0,
+        t_end,
+        jac=model.jac,
+        h=h,
+        rtol=rtol,
+        atol=atol,
+        h_max=h_max,
+        stop_when=diverged,
+        breakpoints=[b for b in model.breakpoints if b > 0],
+        t_eval=output_times(t_end, (0.0,) + model.breakpoints),
+    )
     sig = model.signals(res.t, res.x)
-    return DriveRun(res.t * T_BASE_S, res.t, sig, res.sigma[:, 0], res.on_surface[:, 0],
-                    res.reaching_times[0] * T_BASE_S, res.sliding_onset[0] * T_BASE_S, res, setup,
-                    res.stats["stopped_at"] * T_BASE_S)
+    return DriveRun(
+        res.t * T_BASE_S,
+        res.t,
+        sig,
+        res.sigma[:, 0],
+        res.on_surface[:, 0],
+        res.reaching_times[0] * T_BASE_S,
+        res.sliding_onset[0] * T_BASE_S,
+        res,
+        setup,
+        res.stats["stopped_at"] * T_BASE_S,
+    )
 
 
 # ---------------------------------------------------------------- scenarios (§4.4.5)
+
 
 def steady_state(speed: float, plant: PMSMParams = NOMINAL) -> tuple[tuple, tuple]:
     """(plant state, controller state) of the decoupled loop holding ``speed`` without load:
@@ -557,8 +631,16 @@ def steady_state(speed: float, plant: PMSMParams = NOMINAL) -> tuple[tuple, tupl
     return (0.0, iq, speed), (0.0, plant.Rs * iq + plant.psi_m * speed, iq)
 
 
-def hold_speed(observer: Mapping, *, speed: float, e10: float, t_end_s: float, plant: PMSMParams = NOMINAL,
-               decouple_with: str = "estimate", **kwargs) -> DriveRun:
+def hold_speed(
+    observer: Mapping,
+    *,
+    speed: float,
+    e10: float,
+    t_end_s: float,
+    plant: PMSMParams = NOMINAL,
+    decouple_with: str = "estimate",
+    **kwargs,
+) -> DriveRun:
     """The loop started in :func:`steady_state` at ``speed`` with the reference there, and the
     observer off by e_1(0) = ``e10`` only: does the drive hold the speed?
 
@@ -577,12 +659,21 @@ def hold_speed(observer: Mapping, *, speed: float, e10: float, t_end_s: float, p
     """
     x_plant, x_ctrl = steady_state(speed, plant)
     setup = DriveSetup(observer, plant=plant, speed_ref=((0.0, speed),), decouple_with=decouple_with)
-    return simulate_drive(setup, t_end_s, initial_errors=(0.0, e10), plant_state=x_plant, controller_state=x_ctrl,
-                          **kwargs)
+    return simulate_drive(
+        setup, t_end_s, initial_errors=(0.0, e10), plant_state=x_plant, controller_state=x_ctrl, **kwargs
+    )
 
 
-def convergence_fig4_2(observer: Mapping, *, ey0: float = 0.005, e10: float = 0.0055, t_end_s: float = 0.3,
-                       plant: PMSMParams = NOMINAL, decouple_with: str = "estimate", **kwargs) -> DriveRun:
+def convergence_fig4_2(
+    observer: Mapping,
+    *,
+    ey0: float = 0.005,
+    e10: float = 0.0055,
+    t_end_s: float = 0.3,
+    plant: PMSMParams = NOMINAL,
+    decouple_with: str = "estimate",
+    **kwargs,
+) -> DriveRun:
     """Fig. 4.2: the observer started with e_y(0) = 0.005, e_1(0) = 0.0055.
 
     Operating point (an assumption: the thesis does not give one; "startup" is the
@@ -608,8 +699,9 @@ def convergence_fig4_2(observer: Mapping, *, ey0: float = 0.005, e10: float = 0.
     return simulate_drive(setup, t_end_s, initial_errors=(ey0, e10), **kwargs)
 
 
-def error_dynamics_fig4_2(observer: Mapping, *, ey0: float = 0.005, e10: float = 0.0055, t_end_s: float = 0.3,
-                          h_s: float = 1e-5):
+def error_dynamics_fig4_2(
+    observer: Mapping, *, ey0: float = 0.005, e10: float = 0.0055, t_end_s: float = 0.3, h_s: float = 1e-5
+):
     """The linear error system (4.21) alone from the same initial errors (what Fig. 3.1 shows for Ch. 3).
 
     ė_y = N11 e_y + N12 e_1 − Γ1 sgn(e_y), ė_1 = N21 e_y + N22 e_1, integrated exactly by
@@ -627,14 +719,23 @@ def error_dynamics_fig4_2(observer: Mapping, *, ey0: float = 0.005, e10: float =
     (t_s, SlidingResult)
     """
     from .sliding import simulate_sliding
+
     N = np.asarray(observer["N"], dtype=float)
     Gam = np.array([[-float(observer["Gamma1"])], [0.0]])
     r = simulate_sliding(N, Gam, np.array([[1.0, 0.0]]), [ey0, e10], t_end_s / T_BASE_S, h_s / T_BASE_S)
     return r.t * T_BASE_S, r
 
 
-def speed_step_fig4_3(observer: Mapping, *, step: float = 1.0, t_end_s: float = 3.0, plant: PMSMParams = NOMINAL,
-                      initial_errors=(0.0, 0.0), decouple_with: str = "estimate", **kwargs) -> DriveRun:
+def speed_step_fig4_3(
+    observer: Mapping,
+    *,
+    step: float = 1.0,
+    t_end_s: float = 3.0,
+    plant: PMSMParams = NOMINAL,
+    initial_errors=(0.0, 0.0),
+    decouple_with: str = "estimate",
+    **kwargs,
+) -> DriveRun:
     """Figs 4.3/4.4: a speed-reference step of ``step`` pu at t = 0 (sensorless, ω̂ fed back).
 
     Parameters
@@ -658,9 +759,19 @@ def speed_step_fig4_3(observer: Mapping, *, step: float = 1.0, t_end_s: float = 
     return simulate_drive(setup, t_end_s, initial_errors=initial_errors, **kwargs)
 
 
-def load_step_fig4_5(observer: Mapping, *, step: float = 1.0, load: float = 0.2, t_load_s: float = 1.5,
-                     t_end_s: float = 3.0, plant: PMSMParams = NOMINAL, decouple_with: str = "estimate",
-                     load_leak=(0.0, 0.0), reluctance: bool = True, **kwargs) -> DriveRun:
+def load_step_fig4_5(
+    observer: Mapping,
+    *,
+    step: float = 1.0,
+    load: float = 0.2,
+    t_load_s: float = 1.5,
+    t_end_s: float = 3.0,
+    plant: PMSMParams = NOMINAL,
+    decouple_with: str = "estimate",
+    load_leak=(0.0, 0.0),
+    reluctance: bool = True,
+    **kwargs,
+) -> DriveRun:
     """Figs 4.5/4.6: the 1 pu speed step, then a load-torque step ``load`` at ``t_load_s``.
 
     The text says the speed "recovers back to the set speed 0.1 pu" although the step is
@@ -683,14 +794,28 @@ def load_step_fig4_5(observer: Mapping, *, step: float = 1.0, load: float = 0.2,
     -------
     DriveRun
     """
-    setup = DriveSetup(observer, plant=plant, speed_ref=((0.0, step),), load=((t_load_s, load),),
-                       decouple_with=decouple_with, load_leak=tuple(load_leak), reluctance=reluctance)
+    setup = DriveSetup(
+        observer,
+        plant=plant,
+        speed_ref=((0.0, step),),
+        load=((t_load_s, load),),
+        decouple_with=decouple_with,
+        load_leak=tuple(load_leak),
+        reluctance=reluctance,
+    )
     return simulate_drive(setup, t_end_s, **kwargs)
 
 
-def parameter_errors_fig4_7(design_observer: Callable[[PMSMParams], Mapping], *, factors: Mapping | None = None,
-                            plant: PMSMParams = NOMINAL, step: float = 1.0, t_end_s: float = 3.0,
-                            decouple_with: str = "estimate", **kwargs) -> DriveRun:
+def parameter_errors_fig4_7(
+    design_observer: Callable[[PMSMParams], Mapping],
+    *,
+    factors: Mapping | None = None,
+    plant: PMSMParams = NOMINAL,
+    step: float = 1.0,
+    t_end_s: float = 3.0,
+    decouple_with: str = "estimate",
+    **kwargs,
+) -> DriveRun:
     """Figs 4.7/4.8: the speed step with the observer designed for a machine model with
     R_s, L_d, L_q off by the given factors (§4.4.5: ±10 %); the plant and the controllers
     keep the true parameters.
@@ -719,6 +844,7 @@ def parameter_errors_fig4_7(design_observer: Callable[[PMSMParams], Mapping], *,
 
 # ---------------------------------------------------------------- measurements
 
+
 def crossing_time(t: np.ndarray, y: np.ndarray, level: float) -> float:
     """First time y reaches ``level`` (from below if it starts below), by linear interpolation; nan if never.
 
@@ -742,8 +868,9 @@ def crossing_time(t: np.ndarray, y: np.ndarray, level: float) -> float:
     return float(t[i - 1] + (t[i] - t[i - 1]) * (level - y0) / (y1 - y0))
 
 
-def rise_time(t: np.ndarray, y: np.ndarray, final: float, initial: float = 0.0, lo: float = 0.1,
-              hi: float = 0.9) -> float:
+def rise_time(
+    t: np.ndarray, y: np.ndarray, final: float, initial: float = 0.0, lo: float = 0.1, hi: float = 0.9
+) -> float:
     """10–90 % rise time (default) of y from ``initial`` towards ``final``; nan if not reached.
 
     Parameters
@@ -836,19 +963,26 @@ def speed_step_metrics(run: DriveRun, step: float = 1.0) -> dict:
     sliding = run.on_surface
     return {
         "current_rise_s": rise_time(t, s["i_q"], s["iq_ref"][0]),
-        "current_rise_ideal_s": float(np.log(9.0) / (run.setup.gains or controller_gains(
-            run.setup.control_model or run.setup.plant)).alpha * T_BASE_S),
+        "current_rise_ideal_s": float(
+            np.log(9.0)
+            / (run.setup.gains or controller_gains(run.setup.control_model or run.setup.plant)).alpha
+            * T_BASE_S
+        ),
         "speed_rise_s": rise_time(t, s["omega"], step),
         "speed_hat_rise_s": rise_time(t, s["omega_hat"], step),
         "overshoot_pct": overshoot(s["omega"], step),
         "overshoot_hat_pct": overshoot(s["omega_hat"], step),
-        "omega_end": float(s["omega"][-1]), "omega_hat_end": float(s["omega_hat"][-1]),
-        "reaching_time_s": run.reaching_time_s, "sliding_onset_s": run.sliding_onset_s,
+        "omega_end": float(s["omega"][-1]),
+        "omega_hat_end": float(s["omega_hat"][-1]),
+        "reaching_time_s": run.reaching_time_s,
+        "sliding_onset_s": run.sliding_onset_s,
         "sustained_sliding_s": sustained_sliding_from(run),
         "sliding_fraction": sliding_fraction(run),
         "max_abs_ey_sliding": float(np.max(np.abs(s["e_y"][sliding]), initial=0.0)),
-        "max_abs_ey": float(np.max(np.abs(s["e_y"]))), "max_abs_e1": float(np.max(np.abs(s["e_1"]))),
-        "diverged_at_s": run.diverged_at_s, "t_end_s": float(t[-1]),
+        "max_abs_ey": float(np.max(np.abs(s["e_y"]))),
+        "max_abs_e1": float(np.max(np.abs(s["e_1"]))),
+        "diverged_at_s": run.diverged_at_s,
+        "t_end_s": float(t[-1]),
     }
 
 
@@ -873,15 +1007,22 @@ def load_step_metrics(run: DriveRun, t_load_s: float = 1.5, window_s: float = 0.
     def stats(mask):
         if not mask.any():
             return {"max_abs_ey": np.nan, "max_abs_e1": np.nan, "mean_e1": np.nan, "sliding_fraction": np.nan}
-        return {"max_abs_ey": float(np.max(np.abs(s["e_y"][mask]))),
-                "max_abs_e1": float(np.max(np.abs(s["e_1"][mask]))),
-                "mean_e1": float(np.mean(s["e_1"][mask])),
-                "sliding_fraction": sliding_fraction(run, mask)}
+        return {
+            "max_abs_ey": float(np.max(np.abs(s["e_y"][mask]))),
+            "max_abs_e1": float(np.max(np.abs(s["e_1"][mask]))),
+            "mean_e1": float(np.mean(s["e_1"][mask])),
+            "sliding_fraction": sliding_fraction(run, mask),
+        }
 
-    return {"before": stats(before), "after": stats(after), "tail": stats(tail),
-            "omega_min_after": float(np.min(s["omega"][after])) if after.any() else np.nan,
-            "omega_end": float(s["omega"][-1]), "omega_hat_end": float(s["omega_hat"][-1]),
-            "speed_ref": float(s["speed_ref"][-1])}
+    return {
+        "before": stats(before),
+        "after": stats(after),
+        "tail": stats(tail),
+        "omega_min_after": float(np.min(s["omega"][after])) if after.any() else np.nan,
+        "omega_end": float(s["omega"][-1]),
+        "omega_hat_end": float(s["omega_hat"][-1]),
+        "speed_ref": float(s["speed_ref"][-1]),
+    }
 
 
 def reaching_condition_check(N, Gamma1: float, ey0: float, e10: float) -> dict:
@@ -906,9 +1047,16 @@ def reaching_condition_check(N, Gamma1: float, ey0: float, e10: float) -> dict:
     dey = lin + sw
     eta_max = float(-np.sign(ey0) * dey)
     bound = Gamma1 / abs(N[0, 1]) if N[0, 1] != 0 else np.inf
-    return {"dey0": float(dey), "linear_part": float(lin), "switching_part": float(sw),
-            "ey_dey": float(ey0 * dey), "eta_max": eta_max, "holds_initially": eta_max > 0,
-            "holds_by_switching_alone": bool(Gamma1 > abs(lin)),
-            "e1_bound_for_sliding": float(bound), "sliding_possible_at_e10": bool(abs(e10) <= bound),
-            "decay_factor_needed": float(abs(e10) / bound) if bound > 0 else np.inf,
-            "theorem1_ts_bound_pu": float(abs(ey0) / eta_max) if eta_max > 0 else np.nan}
+    return {
+        "dey0": float(dey),
+        "linear_part": float(lin),
+        "switching_part": float(sw),
+        "ey_dey": float(ey0 * dey),
+        "eta_max": eta_max,
+        "holds_initially": eta_max > 0,
+        "holds_by_switching_alone": bool(Gamma1 > abs(lin)),
+        "e1_bound_for_sliding": float(bound),
+        "sliding_possible_at_e10": bool(abs(e10) <= bound),
+        "decay_factor_needed": float(abs(e10) / bound) if bound > 0 else np.inf,
+        "theorem1_ts_bound_pu": float(abs(ey0) / eta_max) if eta_max > 0 else np.nan,
+    }

@@ -24,6 +24,7 @@ samples:
   N22 Schur, with the discrete reaching law (:func:`replication.simulate.discrete_sliding.error_injection`):
   exact at the samples, its error is the reaching law's alone.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -162,6 +163,7 @@ def naive_euler(des, Y, U, Z, w0, h: float, bound: float) -> SampledRun:
 
     def step(k, w, y, u, ey):
         return w + h * (N @ w + J @ y + H @ u + Gam @ np.sign(ey))
+
     return _run(des, Y, U, Z, w0, h, step, bound)
 
 
@@ -188,10 +190,13 @@ def naive_hold(des, Y, U, Z, w0, h: float, bound: float) -> SampledRun:
 
     def step(k, w, y, u, ey):
         return eNh @ w + PJ @ y + PH @ u + PG @ np.sign(ey)
+
     return _run(des, Y, U, Z, w0, h, step, bound)
 
 
-def discrete_observer(des, law: ReachingLaw, Y, U, Z, w0, h: float, bound: float, *, decouple: bool = False) -> SampledRun:
+def discrete_observer(
+    des, law: ReachingLaw, Y, U, Z, w0, h: float, bound: float, *, decouple: bool = False
+) -> SampledRun:
     """A discrete design (N22 Schur) with the reaching law's injection computed from e_y alone.
 
     w[k+1] = N w + J y + H u + ι[k], ι = error_sign · Qᵀ v with v the law's input in the
@@ -218,4 +223,5 @@ def discrete_observer(des, law: ReachingLaw, Y, U, Z, w0, h: float, bound: float
 
     def step(k, w, y, u, ey):
         return N @ w + J @ y + H @ u + sign * Q.T @ error_injection(Nb, rt, law, decouple, ey)
+
     return _run(des, Y, U, Z, w0, h, step, bound)

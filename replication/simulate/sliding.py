@@ -23,6 +23,7 @@ to rounding.  The step length is set by the smooth dynamics (w, the accuracy wan
 plots), not by the switching.  The integral of w uses Gauss–Legendre quadrature; for
 w = 0 the scheme is exact apart from rounding.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -32,8 +33,15 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from ..tolerances import (ARRIVAL_XTOL, EPS, GRID_ROUNDING, ON_SURFACE_RTOL, SIGN_INTERIOR, START_ON_SURFACE_RTOL,
-                          TIME_RTOL)
+from ..tolerances import (
+    ARRIVAL_XTOL,
+    EPS,
+    GRID_ROUNDING,
+    ON_SURFACE_RTOL,
+    SIGN_INTERIOR,
+    START_ON_SURFACE_RTOL,
+    TIME_RTOL,
+)
 
 __all__ = ["SlidingResult", "solve_sign_inclusion", "hold_off_surfaces", "simulate_sliding"]
 
@@ -67,8 +75,9 @@ class _Step:
         self.eAh = big[:n, :n]
         self.PhiGamma = big[:n, n:] @ Gamma
         self.h = h
-        self.kernels = ([scipy.linalg.expm(A * (h * (1 - c))) * (wq * h) for c, wq in zip(_GL_NODES, _GL_WEIGHTS)]
-                        if with_w else [])
+        self.kernels = (
+            [scipy.linalg.expm(A * (h * (1 - c))) * (wq * h) for c, wq in zip(_GL_NODES, _GL_WEIGHTS)] if with_w else []
+        )
         self.n_expm = 1 + len(self.kernels)
 
     def free(self, x, t, w):
@@ -100,9 +109,14 @@ def solve_sign_inclusion(a, B) -> np.ndarray:
 def _patterns(k: int) -> tuple:
     """The 3^k sign patterns in enumeration order, each with its free and fixed index arrays."""
     if k not in _PATTERNS:
-        _PATTERNS[k] = tuple((pattern, np.array([i for i in range(k) if pattern[i] == 0], dtype=np.intp),
-                              np.array([i for i in range(k) if pattern[i] != 0], dtype=np.intp))
-                             for pattern in itertools.product((0, 1, -1), repeat=k))
+        _PATTERNS[k] = tuple(
+            (
+                pattern,
+                np.array([i for i in range(k) if pattern[i] == 0], dtype=np.intp),
+                np.array([i for i in range(k) if pattern[i] != 0], dtype=np.intp),
+            )
+            for pattern in itertools.product((0, 1, -1), repeat=k)
+        )
     return _PATTERNS[k]
 
 
@@ -146,8 +160,9 @@ def hold_off_surfaces(a, B, on, sign_off) -> np.ndarray:
     return sig
 
 
-def simulate_sliding(A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None, t0: float = 0.0,
-                     w_many=None, c_many=None) -> SlidingResult:
+def simulate_sliding(
+    A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None, t0: float = 0.0, w_many=None, c_many=None
+) -> SlidingResult:
     """Integrate x' = A x + w(t) + Γ σ, σ ∈ Sgn(K x + c(t)) from t0 to t_end (see module).
 
     Steps end on the grid t0 + k h; an arrival on a surface splits one step in two.
@@ -226,6 +241,7 @@ def simulate_sliding(A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None,
         s_end_hold = a + Bm @ sig_hold
         crossing = [i for i in off if np.sign(s_end_hold[i]) != np.sign(s_now[i])]
         if crossing:
+
             def sub_step(tau):
                 sub = _Step(A, Gamma, tau, w is not None)
                 free_tau = sub.free(x, t, w_)
@@ -235,6 +251,7 @@ def simulate_sliding(A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None,
             def s_at(tau, i):
                 sub, free_tau, sg = sub_step(tau)
                 return (K @ (free_tau + sub.PhiGamma @ sg) + c_(t + tau))[i]
+
             taus = []
             for i in crossing:
                 taus.append((scipy.optimize.brentq(s_at, 0.0, hk, args=(i,), xtol=ARRIVAL_XTOL, rtol=4 * EPS), i))
@@ -249,7 +266,10 @@ def simulate_sliding(A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None,
                 reach[i] = t if np.isnan(reach[i]) else reach[i]
                 s_now = K @ x + c_(t)
                 sigma = sig_hold
-                T.append(t); X.append(x.copy()); S.append(s_now.copy()); SG.append(sigma.copy())
+                T.append(t)
+                X.append(x.copy())
+                S.append(s_now.copy())
+                SG.append(sigma.copy())
                 steps += 1
                 continue
         sigma = solve_sign_inclusion(a, Bm)
@@ -262,6 +282,11 @@ def simulate_sliding(A, Gamma, K, x0, t_end: float, h: float, *, w=None, c=None,
             if new_on[i] and np.isnan(reach[i]):
                 reach[i] = t
         on = new_on
-        T.append(t); X.append(x.copy()); S.append(s_now.copy()); SG.append(sigma.copy())
+        T.append(t)
+        X.append(x.copy())
+        S.append(s_now.copy())
+        SG.append(sigma.copy())
         steps += 1
-    return SlidingResult(np.array(T), np.array(X), np.array(S), np.array(SG), tuple(reach), steps, n_expm, counters["w"])
+    return SlidingResult(
+        np.array(T), np.array(X), np.array(S), np.array(SG), tuple(reach), steps, n_expm, counters["w"]
+    )

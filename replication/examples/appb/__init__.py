@@ -26,6 +26,7 @@ constructions as printed), :mod:`.facts` (what is computed per system), :mod:`.s
 (§B.1.1 symbolically), :mod:`.decompositions` (§B.1.2-B.1.3), :mod:`.minimality`
 (§B.1 and the introduction), :mod:`.report`, :mod:`.assumptions`.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -39,8 +40,19 @@ from .minimality import minimality_claims
 from .report import TITLE, distribution, findings
 from .substitution import symbolic_claims
 
-__all__ = ["run", "ASSUMPTIONS", "Drawn", "draw_systems", "Facts", "analyse", "symbolic_claims", "decomposition_claims",
-           "minimality_claims", "distribution", "findings"]
+__all__ = [
+    "run",
+    "ASSUMPTIONS",
+    "Drawn",
+    "draw_systems",
+    "Facts",
+    "analyse",
+    "symbolic_claims",
+    "decomposition_claims",
+    "minimality_claims",
+    "distribution",
+    "findings",
+]
 
 
 def run() -> ChapterResult:
@@ -52,5 +64,6 @@ def run() -> ChapterResult:
     """
     facts = [analyse(s, np.random.default_rng([SEED, 1, i])) for i, s in enumerate(draw_systems())]
     rc = {**minimality_claims(facts), **symbolic_claims(), **decomposition_claims(facts)}
-    return ChapterResult("appb", TITLE, rc, ASSUMPTIONS, [], findings(facts),
-                         data=dict(distribution=distribution(facts), facts=facts))
+    return ChapterResult(
+        "appb", TITLE, rc, ASSUMPTIONS, [], findings(facts), data=dict(distribution=distribution(facts), facts=facts)
+    )

@@ -1,6 +1,7 @@
 """The seeded integer systems of Appendix B's checks (assumption ``appb.random_systems``): general ones
 and ones built uncontrollable, unobservable, both, or with a shared unobservable mode, hidden by
 unimodular changes of basis."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -12,8 +13,18 @@ from sympy.polys.matrices import DomainMatrix
 from ...formatting import fmt_matrix
 from ...realisation import Realisation, exact_rank, zz
 
-__all__ = ["SEED", "N_SYSTEMS", "ON_DRAWS", "Drawn", "integers", "unimodular", "draw_system", "draw_systems",
-           "random_nonsingular", "TRIVIAL"]
+__all__ = [
+    "SEED",
+    "N_SYSTEMS",
+    "ON_DRAWS",
+    "Drawn",
+    "integers",
+    "unimodular",
+    "draw_system",
+    "draw_systems",
+    "random_nonsingular",
+    "TRIVIAL",
+]
 
 SEED = 20080213
 N_SYSTEMS = 200

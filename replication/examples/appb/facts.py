@@ -1,6 +1,7 @@
 """What is computed for each drawn system: every decomposition of the appendix (as printed, corrected,
 and with a random transformation of the same shape) applied exactly, the minimal order and a minimal
 realisation, a random similarity, and the float rank decisions against the exact ones."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -10,14 +11,32 @@ import numpy as np
 from sympy.polys.matrices import DomainMatrix
 
 from ... import linalg
-from ...realisation import (QQ, Realisation, block_diagonal_pair, ctrb_form, ctrb_pivot_T, dual, exact_rank, hankel_rank,
-                            krylov, leading, markov, minimal_realisation, obsv, obsv_form, obsv_pivot_P, siso_degree,
-                            submatrix, tf_matches, transform, zz)
+from ...realisation import (
+    QQ,
+    Realisation,
+    block_diagonal_pair,
+    ctrb_form,
+    ctrb_pivot_T,
+    dual,
+    exact_rank,
+    hankel_rank,
+    krylov,
+    leading,
+    markov,
+    minimal_realisation,
+    obsv,
+    obsv_form,
+    obsv_pivot_P,
+    siso_degree,
+    submatrix,
+    tf_matches,
+    transform,
+    zz,
+)
 from .draws import Drawn, integers, random_nonsingular
 from .printed import b10_literal_columns, b10_printed, b14_printed
 
-__all__ = ["Decomp", "Facts", "ctrb_random_T", "analyse", "smallest", "ranks_text", "drawn_witness",
-           "drawn_witness_of"]
+__all__ = ["Decomp", "Facts", "ctrb_random_T", "analyse", "smallest", "ranks_text", "drawn_witness", "drawn_witness_of"]
 
 
 def ctrb_random_T(rng, R: Realisation) -> tuple[DomainMatrix, int]:
@@ -52,8 +71,16 @@ class Decomp(NamedTuple):
     tf: bool  # and has the transfer function of the original
 
 
-def _decomp(T: DomainMatrix, R: Realisation, r: int, kind: str, ref, zero_blocks=("upper right",),
-            full: bool = True, Ti: DomainMatrix | None = None) -> Decomp:
+def _decomp(
+    T: DomainMatrix,
+    R: Realisation,
+    r: int,
+    kind: str,
+    ref,
+    zero_blocks=("upper right",),
+    full: bool = True,
+    Ti: DomainMatrix | None = None,
+) -> Decomp:
     """T applied to R; ``ref``: the first 2n Markov parameters of R; ``full``: also the two
     properties of the leading subsystem (only meaningful, and only computed, when the form holds);
     ``Ti``: T^{-1} when T is built as an inverse (then nonsingular by construction)."""
@@ -68,7 +95,7 @@ def _decomp(T: DomainMatrix, R: Realisation, r: int, kind: str, ref, zero_blocks
         return Decomp(True, True, form, False, False)
     S = leading(Rb, r)
     sub = exact_rank(krylov(S.A, S.B, r) if kind == "ctrb" else obsv(S.A, S.C, r)) == r
-    return Decomp(True, True, form, sub, tf_matches(S, ref[:n + r]))
+    return Decomp(True, True, form, sub, tf_matches(S, ref[: n + r]))
 
 
 @dataclass(frozen=True)
@@ -104,11 +131,15 @@ def _observable_facts(R: Realisation, ro: int, rng, ref) -> dict:
     square = P.shape == (n, n) and exact_rank(P) == n
     pair = block_diagonal_pair(R)
     bd = pair is not None and obsv_form(transform(pair[0], R, pair[1]), ro, ("upper right", "lower left"))
-    return dict(obsv=_decomp(inverse(Po), R, ro, "obsv", ref, Ti=Po),
-                obsv_random=_decomp(inverse(Pr), R, ro, "obsv", ref, Ti=Pr), block_diagonal=bd,
-                b14=_decomp(P, R, ro, "obsv", ref, full=False),
-                b14_inverse=_decomp(inverse(P), R, ro, "obsv", ref, full=False, Ti=P) if square else
-                Decomp(P.shape == (n, n), False, False, False, False))
+    return dict(
+        obsv=_decomp(inverse(Po), R, ro, "obsv", ref, Ti=Po),
+        obsv_random=_decomp(inverse(Pr), R, ro, "obsv", ref, Ti=Pr),
+        block_diagonal=bd,
+        b14=_decomp(P, R, ro, "obsv", ref, full=False),
+        b14_inverse=_decomp(inverse(P), R, ro, "obsv", ref, full=False, Ti=P)
+        if square
+        else Decomp(P.shape == (n, n), False, False, False, False),
+    )
 
 
 def _similarity_facts(R: Realisation, rc: int, ro: int, rng, ref) -> tuple[bool, bool, bool]:
@@ -145,14 +176,29 @@ def analyse(sys: Drawn, rng) -> Facts:
     co = exact_rank(krylov(mini.A, mini.B, rmin)) == rmin and exact_rank(obsv(mini.A, mini.C)) == rmin
     ctrb = dict(ctrb=None, ctrb_random=None, b10=None, b10_literal_columns=None)
     if rc < n:  # the hypothesis (B.7)
-        ctrb = dict(ctrb=_decomp(ctrb_pivot_T(R)[0], R, rc, "ctrb", ref),
-                    ctrb_random=_decomp(ctrb_random_T(rng, R)[0], R, rc, "ctrb", ref),
-                    b10=_decomp(b10_printed(R, rc), R, rc, "ctrb", ref), b10_literal_columns=b10_literal_columns(R, rc))
-    obs = _observable_facts(R, ro, rng, ref) if ro < n else \
-        dict(obsv=None, obsv_random=None, block_diagonal=None, b14=None, b14_inverse=None)
-    return Facts(sys, rc, ro, order, siso_degree(R) if m == p == 1 else None, **ctrb, **obs,
-                 minimal=(rmin, co, tf_matches(mini, ref[:n + rmin])), similar=_similarity_facts(R, rc, ro, rng, ref),
-                 float_rank=_float_rank_facts(R, rc, ro))
+        ctrb = dict(
+            ctrb=_decomp(ctrb_pivot_T(R)[0], R, rc, "ctrb", ref),
+            ctrb_random=_decomp(ctrb_random_T(rng, R)[0], R, rc, "ctrb", ref),
+            b10=_decomp(b10_printed(R, rc), R, rc, "ctrb", ref),
+            b10_literal_columns=b10_literal_columns(R, rc),
+        )
+    obs = (
+        _observable_facts(R, ro, rng, ref)
+        if ro < n
+        else dict(obsv=None, obsv_random=None, block_diagonal=None, b14=None, b14_inverse=None)
+    )
+    return Facts(
+        sys,
+        rc,
+        ro,
+        order,
+        siso_degree(R) if m == p == 1 else None,
+        **ctrb,
+        **obs,
+        minimal=(rmin, co, tf_matches(mini, ref[: n + rmin])),
+        similar=_similarity_facts(R, rc, ro, rng, ref),
+        float_rank=_float_rank_facts(R, rc, ro),
+    )
 
 
 def smallest(facts: list[Facts]) -> Facts | None:

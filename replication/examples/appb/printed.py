@@ -1,5 +1,6 @@
 """The appendix' constructions as printed: T of (B.10) (read with A^{r-1}B, and literally), T of (B.14),
 and the zero blocks (B.13a) prints."""
+
 from __future__ import annotations
 
 from sympy.polys.matrices import DomainMatrix

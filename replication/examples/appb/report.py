@@ -1,4 +1,5 @@
 """The text of Appendix B: its title, what was drawn, the findings beyond the thesis."""
+
 from __future__ import annotations
 
 from collections import Counter
@@ -22,8 +23,12 @@ def distribution(facts: list[Facts]) -> dict[str, dict]:
     dict[str, dict]
     """
     count = lambda key: dict(sorted(Counter(key(f) for f in facts).items()))
-    return {"family": count(lambda f: f.drawn.family), "(m, rank C)": count(lambda f: (f.drawn.dims[1], f.rc)),
-            "(p, rank O)": count(lambda f: (f.drawn.dims[2], f.ro)), "n": count(lambda f: f.drawn.dims[0])}
+    return {
+        "family": count(lambda f: f.drawn.family),
+        "(m, rank C)": count(lambda f: (f.drawn.dims[1], f.rc)),
+        "(p, rank O)": count(lambda f: (f.drawn.dims[2], f.ro)),
+        "n": count(lambda f: f.drawn.dims[0]),
+    }
 
 
 def findings(facts: list[Facts]) -> list[str]:

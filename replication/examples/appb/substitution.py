@@ -1,16 +1,24 @@
 """§B.1.1 symbolically: the substitution (B.4) into (B.1)-(B.2) (sympy, n = 2 with symbolic entries)
 against (B.5), (B.6) and the two similar realisations as printed."""
+
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
 from ...claims import Recomputed
 from ...formatting import fmt_exact
 
-__all__ = ["substitution_b4", "printed_b5", "printed_b6", "printed_similar", "transfer_function", "WITNESS_B5",
-           "symbolic_claims"]
+__all__ = [
+    "substitution_b4",
+    "printed_b5",
+    "printed_b6",
+    "printed_similar",
+    "transfer_function",
+    "WITNESS_B5",
+    "symbolic_claims",
+]
 
 
 def _symbolic_system():
@@ -18,11 +26,19 @@ def _symbolic_system():
     A = sp.Matrix(2, 2, sp.symbols("a11 a12 a21 a22"))
     B, C = sp.Matrix(2, 1, sp.symbols("b1 b2")), sp.Matrix(1, 2, sp.symbols("c1 c2"))
     T = sp.Matrix(2, 2, sp.symbols("t11 t12 t21 t22"))
-    return A, B, C, sp.Matrix([[sp.Symbol("d")]]), T, sp.Matrix(sp.symbols("xh1 xh2")), \
-        sp.Matrix(sp.symbols("xhd1 xhd2")), sp.Symbol("u")
+    return (
+        A,
+        B,
+        C,
+        sp.Matrix([[sp.Symbol("d")]]),
+        T,
+        sp.Matrix(sp.symbols("xh1 xh2")),
+        sp.Matrix(sp.symbols("xhd1 xhd2")),
+        sp.Symbol("u"),
+    )
 
 
-@lru_cache(maxsize=None)
+@cache
 def substitution_b4(feedthrough: bool = False, inverse: bool = False) -> dict:
     """Substitute x = T x̂ (B.4) (``inverse``: x̂ = T x, i.e. x = T^{-1} x̂) into ẋ = Ax + Bu (B.1)
     and y = Cx (B.2) (``feedthrough``: y = Cx + Du), solve for x̂' (sympy), and read off the
@@ -125,17 +141,25 @@ def _b5_claim() -> Recomputed:
     a_ok, b_ok = _same(got["A"], pA), _same(got["B"], pB)
     Aw, Bw, Cw, Tw = WITNESS_B5
     wA, wB = printed_b5(Aw, Bw, Tw)
-    shown = (f"substituting x = T1 x̂ into (B.1) gives x̂' = (T1^-1 A T1) x̂ + (T1^-1 B) u (sympy, n = 2, symbolic "
-             f"entries): the coefficient of u {'agrees' if b_ok else 'differs'}, that of x̂ "
-             f"{'agrees' if a_ok else 'differs'} (T1 A T1^-1 as printed)")
-    ev = (f"With A = diag(1, 2), T1 = [1 1; 0 1]: T1 A T1^-1 = {fmt_exact(Tw * Aw * Tw.inv())}, T1^-1 A T1 = "
-          f"{fmt_exact(Tw.inv() * Aw * Tw)}. With B = [1; 1], C = [1 0] the system has C(sI-A)^-1 B = {transfer_function(Aw, Bw, Cw)}; "
-          f"the realisation (B.5)-(B.6) as printed has {transfer_function(wA, wB, Cw * Tw)}, so it would not even keep the "
-          "input/output behaviour §B.1.1 promises. The printed T1 A T1^-1 is the A-term of the other convention "
-          "x̂ = T2 x.")
-    return Recomputed(a_ok and b_ok, display=shown, evidence=ev,
-                      correction=None if a_ok else "x̂'(t) = (T1^-1 A T1) x̂(t) + (T1^-1 B) u(t).",
-                      note="The x̂-coefficient of (B.5) is printed T1 A T1^-1; the substitution gives T1^-1 A T1.")
+    shown = (
+        f"substituting x = T1 x̂ into (B.1) gives x̂' = (T1^-1 A T1) x̂ + (T1^-1 B) u (sympy, n = 2, symbolic "
+        f"entries): the coefficient of u {'agrees' if b_ok else 'differs'}, that of x̂ "
+        f"{'agrees' if a_ok else 'differs'} (T1 A T1^-1 as printed)"
+    )
+    ev = (
+        f"With A = diag(1, 2), T1 = [1 1; 0 1]: T1 A T1^-1 = {fmt_exact(Tw * Aw * Tw.inv())}, T1^-1 A T1 = "
+        f"{fmt_exact(Tw.inv() * Aw * Tw)}. With B = [1; 1], C = [1 0] the system has C(sI-A)^-1 B = {transfer_function(Aw, Bw, Cw)}; "
+        f"the realisation (B.5)-(B.6) as printed has {transfer_function(wA, wB, Cw * Tw)}, so it would not even keep the "
+        "input/output behaviour §B.1.1 promises. The printed T1 A T1^-1 is the A-term of the other convention "
+        "x̂ = T2 x."
+    )
+    return Recomputed(
+        a_ok and b_ok,
+        display=shown,
+        evidence=ev,
+        correction=None if a_ok else "x̂'(t) = (T1^-1 A T1) x̂(t) + (T1^-1 B) u(t).",
+        note="The x̂-coefficient of (B.5) is printed T1 A T1^-1; the substitution gives T1^-1 A T1.",
+    )
 
 
 def _b6_claim() -> Recomputed:
@@ -144,13 +168,20 @@ def _b6_claim() -> Recomputed:
     _, _, C, D, T = got["system"]
     pC, pD = printed_b6(C, D, T)
     c_ok, d_ok = _same(got["C"], pC), _same(got["D"], pD)
-    shown = (f"substituting x = T1 x̂ into (B.2) y = Cx gives y = (C T1) x̂ (sympy): the coefficient of x̂ "
-             f"{'agrees' if c_ok else 'differs'}; the printed (D) u has no counterpart (coefficient of u: "
-             f"{fmt_exact(got['D'])} vs {fmt_exact(pD)})")
-    return Recomputed(c_ok and d_ok, display=shown, depends_on=("appb.feedthrough",),
-                      correction=None if d_ok else "y(t) = (C T1) x̂(t), since (B.2) has no feedthrough; "
-                      "(B.6) as printed needs (B.2) y(t) = Cx(t) + Du(t).",
-                      note="D appears nowhere in (B.1)-(B.2); it holds with D = 0.")
+    shown = (
+        f"substituting x = T1 x̂ into (B.2) y = Cx gives y = (C T1) x̂ (sympy): the coefficient of x̂ "
+        f"{'agrees' if c_ok else 'differs'}; the printed (D) u has no counterpart (coefficient of u: "
+        f"{fmt_exact(got['D'])} vs {fmt_exact(pD)})"
+    )
+    return Recomputed(
+        c_ok and d_ok,
+        display=shown,
+        depends_on=("appb.feedthrough",),
+        correction=None
+        if d_ok
+        else "y(t) = (C T1) x̂(t), since (B.2) has no feedthrough; (B.6) as printed needs (B.2) y(t) = Cx(t) + Du(t).",
+        note="D appears nowhere in (B.1)-(B.2); it holds with D = 0.",
+    )
 
 
 def _similar_claim(which: str) -> Recomputed:
@@ -160,11 +191,15 @@ def _similar_claim(which: str) -> Recomputed:
     printed = printed_similar(A, B, C, D, T, which)
     ok = [_same(g, p) for g, p in zip((got[k] for k in "ABCD"), printed)]
     law = "x = T1 x̂ (B.4)" if which == "T1" else "x̂ = T2 x"
-    return Recomputed(all(ok), depends_on=("appb.feedthrough",),
-                      display=f"substituting {law} into x' = Ax + Bu, y = Cx + Du (sympy, n = 2, symbolic entries): "
-                              f"{sum(ok)} of 4 matrices agree with the printed realisation",
-                      note="This contradicts (B.5) as printed, whose x̂-coefficient T1 A T1^-1 belongs to the T2 "
-                           "convention." if which == "T1" else None)
+    return Recomputed(
+        all(ok),
+        depends_on=("appb.feedthrough",),
+        display=f"substituting {law} into x' = Ax + Bu, y = Cx + Du (sympy, n = 2, symbolic entries): "
+        f"{sum(ok)} of 4 matrices agree with the printed realisation",
+        note="This contradicts (B.5) as printed, whose x̂-coefficient T1 A T1^-1 belongs to the T2 convention."
+        if which == "T1"
+        else None,
+    )
 
 
 def symbolic_claims() -> dict[str, Recomputed]:
@@ -174,5 +209,9 @@ def symbolic_claims() -> dict[str, Recomputed]:
     -------
     dict[str, Recomputed]
     """
-    return {"appb.B5": _b5_claim(), "appb.B6": _b6_claim(), "appb.similar_T1": _similar_claim("T1"),
-            "appb.similar_T2": _similar_claim("T2")}
+    return {
+        "appb.B5": _b5_claim(),
+        "appb.B6": _b6_claim(),
+        "appb.similar_T1": _similar_claim("T1"),
+        "appb.similar_T2": _similar_claim("T2"),
+    }

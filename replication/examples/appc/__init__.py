@@ -21,6 +21,7 @@ The package by concern: :mod:`.data` (as printed, choices, thresholds), :mod:`.l
 simulations), :mod:`.reaching` (the closed form), :mod:`.measurements`, :mod:`.derivations` (sympy),
 :mod:`.recomputed` (the claims), :mod:`.report` (findings, figures), :mod:`.assumptions`.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -28,20 +29,64 @@ import numpy as np
 from ...claims import Recomputed
 from .._common import ChapterResult
 from .assumptions import ASSUMPTIONS
-from .data import (A_PLANT, B_PLANT, CHATTER_FLOOR, EULER_STEPS, H_CHECK, H_STEP, M_GAIN, OMEGA, OMEGAS_MORE,
-                   STEP_AGREEMENT, T_BW, WINDOW_BW, X0)
+from .data import (
+    A_PLANT,
+    B_PLANT,
+    CHATTER_FLOOR,
+    EULER_STEPS,
+    H_CHECK,
+    H_STEP,
+    M_GAIN,
+    OMEGA,
+    OMEGAS_MORE,
+    STEP_AGREEMENT,
+    T_BW,
+    WINDOW_BW,
+    X0,
+)
 from .derivations import Check, derivation_checks, exact_bounds
 from .loops import actuator_loop, disturbance, euler_loop, g_function, ideal_loop
 from .measurements import actuator_lags, euler_stats, sup_abs_weq, switching_stats
 from .reaching import reaching_arc, reaching_sensitivity, reaching_time_closed_form
-from .recomputed import (actuator_claims, bandwidth_claims, bound_claims, constants, derivation_claims, euler_claims,
-                         lyapunov_claims, reaching_claims, weq_claims)
+from .recomputed import (
+    actuator_claims,
+    bandwidth_claims,
+    bound_claims,
+    constants,
+    derivation_claims,
+    euler_claims,
+    lyapunov_claims,
+    reaching_claims,
+    weq_claims,
+)
 from .report import figures, findings
 
-__all__ = ["run", "ASSUMPTIONS", "disturbance", "g_function", "ideal_loop", "actuator_loop", "euler_loop",
-           "reaching_arc", "reaching_time_closed_form", "reaching_sensitivity", "switching_stats", "actuator_lags",
-           "euler_stats", "sup_abs_weq", "exact_bounds", "derivation_checks", "Check", "A_PLANT", "B_PLANT",
-           "CHATTER_FLOOR", "M_GAIN", "OMEGA", "STEP_AGREEMENT", "X0"]
+__all__ = [
+    "run",
+    "ASSUMPTIONS",
+    "disturbance",
+    "g_function",
+    "ideal_loop",
+    "actuator_loop",
+    "euler_loop",
+    "reaching_arc",
+    "reaching_time_closed_form",
+    "reaching_sensitivity",
+    "switching_stats",
+    "actuator_lags",
+    "euler_stats",
+    "sup_abs_weq",
+    "exact_bounds",
+    "derivation_checks",
+    "Check",
+    "A_PLANT",
+    "B_PLANT",
+    "CHATTER_FLOOR",
+    "M_GAIN",
+    "OMEGA",
+    "STEP_AGREEMENT",
+    "X0",
+]
 
 
 def run() -> ChapterResult:
@@ -60,8 +105,9 @@ def run() -> ChapterResult:
     sims = {OMEGA: act, **{w: actuator_loop(w, H_STEP, t_end=T_BW) for w in OMEGAS_MORE}}
     all_stats = {w: switching_stats(s, WINDOW_BW) for w, s in sims.items()}
     stats50 = switching_stats(act)
-    onsets = {w0: float(actuator_loop(OMEGA, H_STEP, t_end=1.0, w0=(w0, 0.0)).reaching_times[0])
-              for w0 in (-M_GAIN, M_GAIN)}
+    onsets = {
+        w0: float(actuator_loop(OMEGA, H_STEP, t_end=1.0, w0=(w0, 0.0)).reaching_times[0]) for w0 in (-M_GAIN, M_GAIN)
+    }
     eul_runs = {h: euler_loop(h) for h in EULER_STEPS}
     eul = {h: euler_stats(r) for h, r in eul_runs.items()}
 
@@ -80,7 +126,19 @@ def run() -> ChapterResult:
     rc.update(bandwidth_claims(all_stats))
     found = findings(ideal, ideal2, ts, ts_closed, act, act2, all_stats, eul)
     weq = np.where(ideal.t >= ts, g_function(ideal.x[:, 0], ideal.t), np.nan)
-    data = dict(ideal=ideal, ideal_xd=np.sin(ideal.t), act_xd=np.sin(act.t), weq=weq, t_s=ts,
-                euler=eul_runs[EULER_STEPS[0]], actuator=act, bandwidth=sims, stats=all_stats, stats50=stats50, M=M_GAIN,
-                omega=OMEGA, zoom=(3.0, 3.5))
+    data = dict(
+        ideal=ideal,
+        ideal_xd=np.sin(ideal.t),
+        act_xd=np.sin(act.t),
+        weq=weq,
+        t_s=ts,
+        euler=eul_runs[EULER_STEPS[0]],
+        actuator=act,
+        bandwidth=sims,
+        stats=all_stats,
+        stats50=stats50,
+        M=M_GAIN,
+        omega=OMEGA,
+        zoom=(3.0, 3.5),
+    )
     return ChapterResult("appc", "Appendix C: the chattering example", rc, ASSUMPTIONS, figures(), found, data=data)

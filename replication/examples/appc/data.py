@@ -1,11 +1,29 @@
 """The data of Appendix C as printed, the choices of this suite (see ``ASSUMPTIONS``) and the
 thresholds that turn measured numbers into verdicts, each with its reason."""
+
 from __future__ import annotations
 
 from ...tolerances import SLIDING_ZERO
 
-__all__ = ["A_PLANT", "B_PLANT", "D_TERMS", "OMEGA", "M_GAIN", "X0", "T_END", "H_STEP", "H_CHECK", "W0", "WINDOW",
-           "OMEGAS_MORE", "T_BW", "WINDOW_BW", "EULER_STEPS", "CHATTER_FLOOR", "STEP_AGREEMENT"]
+__all__ = [
+    "A_PLANT",
+    "B_PLANT",
+    "D_TERMS",
+    "OMEGA",
+    "M_GAIN",
+    "X0",
+    "T_END",
+    "H_STEP",
+    "H_CHECK",
+    "W0",
+    "WINDOW",
+    "OMEGAS_MORE",
+    "T_BW",
+    "WINDOW_BW",
+    "EULER_STEPS",
+    "CHATTER_FLOOR",
+    "STEP_AGREEMENT",
+]
 
 # ------------------------------------------------------------------ §C.1.1-C.1.2 as printed
 A_PLANT, B_PLANT = 0.5, 1.0  # a, b of (C.1); a^- = a^+ = a, b^- = b^+ = b (§C.1.2)

@@ -1,6 +1,7 @@
 """The loops of Appendix C: the ideal sliding mode of Fig. C.2 and the loop with the actuator (C.2) of
 Fig. C.4, both by :func:`replication.simulate.sliding.simulate_sliding`, and the forward-Euler (sampled
 relay) implementation of the ideal loop."""
+
 from __future__ import annotations
 
 import math
@@ -44,6 +45,7 @@ def g_function(x, t):
 
 def _inputs(n: int):
     """w(t) (d enters the first state) and c(t) = x_d(t) for simulate_sliding, pointwise and vectorised."""
+
     def w(t):
         out = np.zeros(n)
         out[0] = disturbance(t)
@@ -77,8 +79,9 @@ def ideal_loop(h: float = H_STEP, t_end: float = T_END, x0: float = X0) -> Slidi
     return simulate_sliding([[A_PLANT]], [[B_PLANT * M_GAIN]], [[-1.0]], [x0], t_end, h, **_inputs(1))
 
 
-def actuator_loop(omega: float = OMEGA, h: float = H_STEP, t_end: float = T_END, x0: float = X0,
-                  w0=W0) -> SlidingResult:
+def actuator_loop(
+    omega: float = OMEGA, h: float = H_STEP, t_end: float = T_END, x0: float = X0, w0=W0
+) -> SlidingResult:
     """(C.1), (C.2), (C.4), (C.5) (Fig. C.4): state (x, w, w'), w'' = ω²(u − w) − 2ω w', u = M σ.
 
     Parameters
@@ -94,8 +97,8 @@ def actuator_loop(omega: float = OMEGA, h: float = H_STEP, t_end: float = T_END,
     SlidingResult
         ``sigma`` is u/M; ``x[:, 1]`` the actuator output w.
     """
-    A = [[A_PLANT, B_PLANT, 0.0], [0.0, 0.0, 1.0], [0.0, -omega ** 2, -2.0 * omega]]
-    Gam = [[0.0], [0.0], [omega ** 2 * M_GAIN]]
+    A = [[A_PLANT, B_PLANT, 0.0], [0.0, 0.0, 1.0], [0.0, -(omega**2), -2.0 * omega]]
+    Gam = [[0.0], [0.0], [omega**2 * M_GAIN]]
     return simulate_sliding(A, Gam, [[-1.0, 0.0, 0.0]], [x0, *w0], t_end, h, **_inputs(3))
 
 

@@ -1,5 +1,6 @@
 """What is measured on the simulated loops: switching statistics and the actuator's lag (Fig. C.4),
 discretization chatter (forward Euler), the supremum of the equivalent control, grid values."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -49,13 +50,16 @@ def switching_stats(sim: SlidingResult, window=WINDOW) -> dict:
     inw = (sim.t >= window[0]) & (sim.t <= window[1])
     t, s = sim.t[inw], sim.s[inw, 0]
     half = np.diff(tw)
-    return dict(amplitude=float(np.max(np.abs(s))),
-                rms=float(np.sqrt(np.trapezoid(s ** 2, t) / (t[-1] - t[0]))),
-                frequency=float((len(tw) - 1) / (2.0 * (tw[-1] - tw[0]))) if len(tw) > 1 else 0.0,
-                half_period_min=float(half.min()) if half.size else float("nan"),
-                half_period_max=float(half.max()) if half.size else float("nan"),
-                n_switches=int(len(tw)), switch_times=ts,
-                interior=int(np.sum(np.abs(sim.sigma[1:, 0]) < 1 - SIGN_INTERIOR)))
+    return dict(
+        amplitude=float(np.max(np.abs(s))),
+        rms=float(np.sqrt(np.trapezoid(s**2, t) / (t[-1] - t[0]))),
+        frequency=float((len(tw) - 1) / (2.0 * (tw[-1] - tw[0]))) if len(tw) > 1 else 0.0,
+        half_period_min=float(half.min()) if half.size else float("nan"),
+        half_period_max=float(half.max()) if half.size else float("nan"),
+        n_switches=int(len(tw)),
+        switch_times=ts,
+        interior=int(np.sum(np.abs(sim.sigma[1:, 0]) < 1 - SIGN_INTERIOR)),
+    )
 
 
 def actuator_lags(sim: SlidingResult, window=WINDOW, dt: float = 1e-4) -> dict:
@@ -85,9 +89,14 @@ def actuator_lags(sim: SlidingResult, window=WINDOW, dt: float = 1e-4) -> dict:
     u0, w0 = u - u.mean(), np.interp(tu, t, w)
     w0 = w0 - w0.mean()
     n_lag = int(np.mean(np.diff(t[sw])) / dt) if len(sw) > 1 else 1
-    corr = [float(np.dot(u0[:len(u0) - k], w0[k:])) for k in range(n_lag)]
-    return dict(lag=float(np.argmax(corr) * dt), settled=int(np.sum(gap <= SETTLING_BAND)), switches=len(sw),
-                rms_ratio=float(w0.std() / u0.std()), half_period=float(np.mean(np.diff(t[sw]))) if len(sw) > 1 else 0.0)
+    corr = [float(np.dot(u0[: len(u0) - k], w0[k:])) for k in range(n_lag)]
+    return dict(
+        lag=float(np.argmax(corr) * dt),
+        settled=int(np.sum(gap <= SETTLING_BAND)),
+        switches=len(sw),
+        rms_ratio=float(w0.std() / u0.std()),
+        half_period=float(np.mean(np.diff(t[sw]))) if len(sw) > 1 else 0.0,
+    )
 
 
 def euler_stats(run: dict, window=WINDOW) -> dict:
@@ -122,8 +131,12 @@ def sup_abs_weq() -> tuple[float, float]:
     f = np.abs(g_function(np.sin(t), t))
     i = int(np.argmax(f))
     dt = t[1] - t[0]
-    r = scipy.optimize.minimize_scalar(lambda tt: -abs(float(g_function(np.sin(tt), tt))),
-                                       bounds=(t[i] - dt, t[i] + dt), method="bounded", options={"xatol": 1e-12})
+    r = scipy.optimize.minimize_scalar(
+        lambda tt: -abs(float(g_function(np.sin(tt), tt))),
+        bounds=(t[i] - dt, t[i] + dt),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
     return float(-r.fun), float(r.x)
 
 

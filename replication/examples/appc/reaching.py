@@ -1,5 +1,6 @@
 """The reaching arc of the ideal loop in closed form, its first root, and its sensitivity to each
 printed datum."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -59,8 +60,9 @@ def reaching_time_closed_form(x0: float = X0, t_max: float = 2.0, **data) -> flo
     if not change.size:
         return float("nan")
     i = int(change[0])
-    return float(scipy.optimize.brentq(lambda t: float(reaching_arc(t, x0, **data)), grid[i], grid[i + 1],
-                                       xtol=ARRIVAL_XTOL))
+    return float(
+        scipy.optimize.brentq(lambda t: float(reaching_arc(t, x0, **data)), grid[i], grid[i + 1], xtol=ARRIVAL_XTOL)
+    )
 
 
 def reaching_sensitivity() -> dict[str, float]:

@@ -30,6 +30,7 @@ The package by concern: :mod:`.data` (every number), :mod:`.signals`, :mod:`.obs
 :mod:`.runs` (plant and observer together), :mod:`.tuning` (the equal-noise rule),
 :mod:`.metrics`, :mod:`.claims`, :mod:`.report` (figures, findings), :mod:`.assumptions`.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -38,23 +39,88 @@ from ...simulate.fixed_step_sign import simulate_linear_sign
 from .._common import ChapterResult
 from .assumptions import ASSUMPTIONS
 from .claims import closed_claims, data_entries, open_claims
-from .data import (CHAPTER, CLOSED_CONDITIONS, EQUAL_NOISE_RTOL, FAL_ALPHAS, FAL_DELTA, H, NOISE_STD, NOISE_TS, NOMINAL,
-                   OBSERVERS, OPEN_CONDITIONS, PLANTS, PROFILE, STEPS_PER_SAMPLE, T_CLOSED, T_OPEN, THESIS_OBSERVERS,
-                   U_STEP, Plant)
+from .data import (
+    CHAPTER,
+    CLOSED_CONDITIONS,
+    EQUAL_NOISE_RTOL,
+    FAL_ALPHAS,
+    FAL_DELTA,
+    NOISE_STD,
+    NOISE_TS,
+    NOMINAL,
+    OBSERVERS,
+    OPEN_CONDITIONS,
+    PLANTS,
+    PROFILE,
+    STEPS_PER_SAMPLE,
+    T_CLOSED,
+    T_OPEN,
+    THESIS_OBSERVERS,
+    U_STEP,
+    H,
+    Plant,
+)
 from .metrics import closed_metrics, neso_fal_activity, open_metrics, rms, settling_time
 from .observers import LinearObserver, fal, hgo, leso, neso_gains, smo
 from .report import figures, findings, gains_text
-from .runs import (closed_loop_run, joint_linear, open_loop_run, open_loop_run_at_rest, sign_offsets, simulate_neso,
-                   step_of)
+from .runs import (
+    closed_loop_run,
+    joint_linear,
+    open_loop_run,
+    open_loop_run_at_rest,
+    sign_offsets,
+    simulate_neso,
+    step_of,
+)
 from .signals import disturbance, noise_record, trapezoid
 from .tuning import equal_noise_rule, noise_only_rms, tune_equal_noise
 
-__all__ = ["run", "CHAPTER", "ASSUMPTIONS", "Plant", "PLANTS", "NOMINAL", "noise_record", "trapezoid", "disturbance",
-           "hgo", "leso", "smo", "neso_gains", "fal", "simulate_linear_sign", "simulate_neso", "open_loop_run",
-           "noise_only_rms", "open_loop_run_at_rest", "tune_equal_noise", "closed_loop_run", "settling_time", "rms",
-           "LinearObserver", "joint_linear", "sign_offsets", "step_of", "open_claims", "closed_claims", "CLOSED_CONDITIONS",
-           "EQUAL_NOISE_RTOL", "FAL_ALPHAS", "FAL_DELTA", "H", "NOISE_STD", "NOISE_TS", "OBSERVERS", "OPEN_CONDITIONS",
-           "PROFILE", "STEPS_PER_SAMPLE", "T_CLOSED", "T_OPEN", "THESIS_OBSERVERS", "U_STEP"]
+__all__ = [
+    "run",
+    "CHAPTER",
+    "ASSUMPTIONS",
+    "Plant",
+    "PLANTS",
+    "NOMINAL",
+    "noise_record",
+    "trapezoid",
+    "disturbance",
+    "hgo",
+    "leso",
+    "smo",
+    "neso_gains",
+    "fal",
+    "simulate_linear_sign",
+    "simulate_neso",
+    "open_loop_run",
+    "noise_only_rms",
+    "open_loop_run_at_rest",
+    "tune_equal_noise",
+    "closed_loop_run",
+    "settling_time",
+    "rms",
+    "LinearObserver",
+    "joint_linear",
+    "sign_offsets",
+    "step_of",
+    "open_claims",
+    "closed_claims",
+    "CLOSED_CONDITIONS",
+    "EQUAL_NOISE_RTOL",
+    "FAL_ALPHAS",
+    "FAL_DELTA",
+    "H",
+    "NOISE_STD",
+    "NOISE_TS",
+    "OBSERVERS",
+    "OPEN_CONDITIONS",
+    "PROFILE",
+    "STEPS_PER_SAMPLE",
+    "T_CLOSED",
+    "T_OPEN",
+    "THESIS_OBSERVERS",
+    "U_STEP",
+]
 
 
 def run(*, steps: int = STEPS_PER_SAMPLE) -> ChapterResult:
@@ -84,12 +150,36 @@ def run(*, steps: int = STEPS_PER_SAMPLE) -> ChapterResult:
     cm["output_gap"] = {c: float(np.max(np.abs(cl[c]["SMO"]["y"] - cl[c]["NESO"]["y"]))) for c in CLOSED_CONDITIONS}
     k = slice(None, None, steps)  # the figures get one point per noise sample
     data = dict(
-        open={c: dict(t=runs[c]["HGO"]["t"][k], **{o: dict(e_pos=runs[c][o]["e_pos"][k], e_vel=runs[c][o]["e_vel"][k])
-                                                     for o in OBSERVERS}) for c in OPEN_CONDITIONS},
-        closed={c: dict(t=cl[c]["SMO"]["t"][k], r=cl[c]["SMO"]["r"][k],
-                        **{o: dict(y=cl[c][o]["y"][k], e=cl[c][o]["e"][k], u=cl[c][o]["u"][k]) for o in ("SMO", "NESO")})
-                for c in CLOSED_CONDITIONS},
-        tuning=tune, metrics=m, closed_metrics=cm, fal_active=fal_active, gains=gains_text(tune),
-        observers=THESIS_OBSERVERS, extra_observers=("LESO",), noise_std=NOISE_STD)
-    return ChapterResult(CHAPTER, "§2.3.5: comparison of advanced observers (after [48]), on substitute data", rc,
-                         ASSUMPTIONS, figures(), findings(tune, m, cm, fal_active), data=data)
+        open={
+            c: dict(
+                t=runs[c]["HGO"]["t"][k],
+                **{o: dict(e_pos=runs[c][o]["e_pos"][k], e_vel=runs[c][o]["e_vel"][k]) for o in OBSERVERS},
+            )
+            for c in OPEN_CONDITIONS
+        },
+        closed={
+            c: dict(
+                t=cl[c]["SMO"]["t"][k],
+                r=cl[c]["SMO"]["r"][k],
+                **{o: dict(y=cl[c][o]["y"][k], e=cl[c][o]["e"][k], u=cl[c][o]["u"][k]) for o in ("SMO", "NESO")},
+            )
+            for c in CLOSED_CONDITIONS
+        },
+        tuning=tune,
+        metrics=m,
+        closed_metrics=cm,
+        fal_active=fal_active,
+        gains=gains_text(tune),
+        observers=THESIS_OBSERVERS,
+        extra_observers=("LESO",),
+        noise_std=NOISE_STD,
+    )
+    return ChapterResult(
+        CHAPTER,
+        "§2.3.5: comparison of advanced observers (after [48]), on substitute data",
+        rc,
+        ASSUMPTIONS,
+        figures(),
+        findings(tune, m, cm, fal_active),
+        data=data,
+    )

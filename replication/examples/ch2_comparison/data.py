@@ -1,17 +1,36 @@
 """Every number of the §2.3.5 comparison study, fixed before any run (see ``ASSUMPTIONS``): the
 substitute plant, noise and integration grid, observer and controller choices, test signals and the
 thresholds that turn measured numbers into verdicts; the plant model itself."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-__all__ = ["CHAPTER", "SUBSTITUTE", "Plant", "NOMINAL", "PLANTS", "OBSERVERS", "THESIS_OBSERVERS", "OPEN_CONDITIONS",
-           "CLOSED_CONDITIONS", "H", "STEPS_PER_SAMPLE", "NOISE_TS", "NOISE_STD", "ROUGHLY_SAME", "MUCH", "VERY_CLOSE"]
+__all__ = [
+    "CHAPTER",
+    "SUBSTITUTE",
+    "Plant",
+    "NOMINAL",
+    "PLANTS",
+    "OBSERVERS",
+    "THESIS_OBSERVERS",
+    "OPEN_CONDITIONS",
+    "CLOSED_CONDITIONS",
+    "H",
+    "STEPS_PER_SAMPLE",
+    "NOISE_TS",
+    "NOISE_STD",
+    "ROUGHLY_SAME",
+    "MUCH",
+    "VERY_CLOSE",
+]
 
 CHAPTER = "ch2_comparison"
-SUBSTITUTE = ("Replication on substitute data: the plant, gains, noise and test signals of [48] are not available "
-              "(only its abstract), so the plant is the MathWorks DC-motor example and every other value is an "
-              "assumption of this suite; a DIFFERS verdict here is not an erratum of the thesis.")
+SUBSTITUTE = (
+    "Replication on substitute data: the plant, gains, noise and test signals of [48] are not available "
+    "(only its abstract), so the plant is the MathWorks DC-motor example and every other value is an "
+    "assumption of this suite; a DIFFERS verdict here is not an erratum of the thesis."
+)
 
 # ------------------------------------------------------------------ substitute plant (see ASSUMPTIONS)
 J_NOM = 0.02  # kg·m², MathWorks DC-motor example
@@ -87,6 +106,9 @@ class Plant:
 
 
 NOMINAL = Plant()
-PLANTS = {"nominal": NOMINAL, "friction": replace(NOMINAL, coulomb=COULOMB),
-          "inertia": replace(NOMINAL, J=INERTIA_FACTOR * J_NOM), "sinusoid": NOMINAL}
-
+PLANTS = {
+    "nominal": NOMINAL,
+    "friction": replace(NOMINAL, coulomb=COULOMB),
+    "inertia": replace(NOMINAL, J=INERTIA_FACTOR * J_NOM),
+    "sinusoid": NOMINAL,
+}

@@ -1,5 +1,6 @@
 """The measurements of §2.3.5: RMS errors and settling times of the runs, the part of the steady error
 that the noise does not explain, the activity of the NESO's fal nonlinearity, closed-loop tracking."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -26,8 +27,6 @@ def rms(t: np.ndarray, e: np.ndarray, window=None) -> float:
     """
     m = np.ones_like(t, dtype=bool) if window is None else (t >= window[0] - TIME_RTOL) & (t <= window[1] + TIME_RTOL)
     return float(np.sqrt(np.mean(np.asarray(e)[m] ** 2)))
-
-
 
 
 def settling_time(t: np.ndarray, e: np.ndarray, band: float) -> float:
@@ -71,10 +70,14 @@ def open_metrics(runs: dict, quiet: dict, clean: dict, tune: dict) -> dict:
         for name, r in by.items():
             t = r["t"]
             out[(cond, name)] = dict(
-                pos=rms(t, r["e_pos"]), vel=rms(t, r["e_vel"]),
-                pos_ss=rms(t, r["e_pos"], SS_WINDOW), vel_ss=rms(t, r["e_vel"], SS_WINDOW),
-                pos_peak=float(np.max(np.abs(r["e_pos"]))), vel_peak=float(np.max(np.abs(r["e_vel"]))),
-                sliding=r["sliding"])
+                pos=rms(t, r["e_pos"]),
+                vel=rms(t, r["e_vel"]),
+                pos_ss=rms(t, r["e_pos"], SS_WINDOW),
+                vel_ss=rms(t, r["e_vel"], SS_WINDOW),
+                pos_peak=float(np.max(np.abs(r["e_pos"]))),
+                vel_peak=float(np.max(np.abs(r["e_vel"]))),
+                sliding=r["sliding"],
+            )
     for name, q in quiet.items():
         r = runs["nominal"][name]
         m = out[("nominal", name)]
@@ -83,8 +86,9 @@ def open_metrics(runs: dict, quiet: dict, clean: dict, tune: dict) -> dict:
         c = clean[name]
         m["t_settle"] = settling_time(c["t"], c["e_vel"], tune["target"])
     for name in OBSERVERS:
-        out[("aggregate", name)] = {k: float(np.sqrt(np.mean([out[(c, name)][k] ** 2 for c in OPEN_CONDITIONS])))
-                                    for k in ("pos", "vel")}
+        out[("aggregate", name)] = {
+            k: float(np.sqrt(np.mean([out[(c, name)][k] ** 2 for c in OPEN_CONDITIONS]))) for k in ("pos", "vel")
+        }
     return out
 
 
@@ -127,7 +131,13 @@ def closed_metrics(cl: dict) -> dict:
     dict
         (condition, observer) -> metrics.
     """
-    return {(cond, name): dict(rms=rms(r["t"], r["e"]), peak=float(np.max(np.abs(r["e"]))),
-                               final=float(np.mean(np.abs(r["e"][r["t"] >= T_CLOSED - 0.5]))),
-                               u_peak=float(np.max(np.abs(r["u"]))))
-            for cond, by in cl.items() for name, r in by.items()}
+    return {
+        (cond, name): dict(
+            rms=rms(r["t"], r["e"]),
+            peak=float(np.max(np.abs(r["e"]))),
+            final=float(np.mean(np.abs(r["e"][r["t"] >= T_CLOSED - 0.5]))),
+            u_peak=float(np.max(np.abs(r["u"]))),
+        )
+        for cond, by in cl.items()
+        for name, r in by.items()
+    }

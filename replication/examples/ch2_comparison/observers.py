@@ -1,5 +1,6 @@
 """The observers compared in §2.3.5: Khalil's high-gain observer, Utkin's sliding-mode observer and
 the linear ESO in one linear form, and the gains and fal() nonlinearity of Han's NESO."""
+
 from __future__ import annotations
 
 import math
@@ -40,8 +41,13 @@ def hgo(eps: float | None = None, plant: Plant = NOMINAL) -> LinearObserver:
     """
     eps = 1.0 / OMEGA_HGO if eps is None else eps
     a, b = plant.a, plant.b
-    return LinearObserver("HGO", np.array([[-2 / eps, 1.0], [-1 / eps ** 2, -a]]), np.array([0.0, b]),
-                          np.array([2 / eps, 1 / eps ** 2]), params={"eps": eps, "h1": 2 / eps, "h2": 1 / eps ** 2})
+    return LinearObserver(
+        "HGO",
+        np.array([[-2 / eps, 1.0], [-1 / eps**2, -a]]),
+        np.array([0.0, b]),
+        np.array([2 / eps, 1 / eps**2]),
+        params={"eps": eps, "h1": 2 / eps, "h2": 1 / eps**2},
+    )
 
 
 def leso(omega: float, plant: Plant = NOMINAL) -> LinearObserver:
@@ -57,10 +63,15 @@ def leso(omega: float, plant: Plant = NOMINAL) -> LinearObserver:
     -------
     LinearObserver
     """
-    b1, b2, b3 = 3 * omega, 3 * omega ** 2, omega ** 3
+    b1, b2, b3 = 3 * omega, 3 * omega**2, omega**3
     F = np.array([[-b1, 1.0, 0.0], [-b2, 0.0, 1.0], [-b3, 0.0, 0.0]])
-    return LinearObserver("LESO", F, np.array([0.0, plant.b, 0.0]), np.array([b1, b2, b3]),
-                          params={"omega": omega, "beta1": b1, "beta2": b2, "beta3": b3})
+    return LinearObserver(
+        "LESO",
+        F,
+        np.array([0.0, plant.b, 0.0]),
+        np.array([b1, b2, b3]),
+        params={"omega": omega, "beta1": b1, "beta2": b2, "beta3": b3},
+    )
 
 
 def smo(lam: float, M: float | None = None, plant: Plant = NOMINAL) -> LinearObserver:
@@ -83,8 +94,14 @@ def smo(lam: float, M: float | None = None, plant: Plant = NOMINAL) -> LinearObs
     M = SMO_M if M is None else M
     a, b = plant.a, plant.b
     L1 = a - lam
-    return LinearObserver("SMO", np.array([[0.0, 1.0], [0.0, -a]]), np.array([0.0, b]), np.zeros(2),
-                          Gamma=np.array([-M, L1 * M]), params={"lambda": lam, "L1": L1, "M": M})
+    return LinearObserver(
+        "SMO",
+        np.array([[0.0, 1.0], [0.0, -a]]),
+        np.array([0.0, b]),
+        np.zeros(2),
+        Gamma=np.array([-M, L1 * M]),
+        params={"lambda": lam, "L1": L1, "M": M},
+    )
 
 
 def neso_gains(omega: float, delta: float | None = None) -> tuple[float, float, float]:
@@ -101,8 +118,11 @@ def neso_gains(omega: float, delta: float | None = None) -> tuple[float, float, 
     tuple of float
     """
     delta = FAL_DELTA if delta is None else delta
-    return (3 * omega / delta ** (1 - FAL_ALPHAS[0]), 3 * omega ** 2 * delta ** (1 - FAL_ALPHAS[1]),
-            omega ** 3 * delta ** (1 - FAL_ALPHAS[2]))
+    return (
+        3 * omega / delta ** (1 - FAL_ALPHAS[0]),
+        3 * omega**2 * delta ** (1 - FAL_ALPHAS[1]),
+        omega**3 * delta ** (1 - FAL_ALPHAS[2]),
+    )
 
 
 def fal(e: float, alpha: float, delta: float) -> float:
@@ -119,7 +139,6 @@ def fal(e: float, alpha: float, delta: float) -> float:
     if abs(e) <= delta:
         return e / delta ** (1.0 - alpha)
     return math.copysign(abs(e) ** alpha, e)
-
 
 
 def linear_observer(name: str, bandwidth: float) -> LinearObserver:

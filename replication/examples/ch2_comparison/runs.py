@@ -6,6 +6,7 @@ Linear observers (HGO, SMO, LESO) run with the plant as one linear system with s
 friction sign implicit (:func:`replication.simulate.fixed_step_sign.simulate_rk4_sign`).  Every run
 takes ``steps``, the integration steps per noise sample (step h = NOISE_TS / steps).
 """
+
 from __future__ import annotations
 
 import math
@@ -14,13 +15,32 @@ import numpy as np
 
 from ...simulate.fixed_step_sign import GL3_NODES, simulate_linear_sign, simulate_rk4_sign
 from ...tolerances import SIGN_INTERIOR
-from .data import (FAL_ALPHAS, FAL_DELTA, NOISE_TS, NOMINAL, OMEGA_C, PLANTS, STEPS_PER_SAMPLE, T_CLOSED, T_OPEN,
-                   U_STEP, Plant)
+from .data import (
+    FAL_ALPHAS,
+    FAL_DELTA,
+    NOISE_TS,
+    NOMINAL,
+    OMEGA_C,
+    PLANTS,
+    STEPS_PER_SAMPLE,
+    T_CLOSED,
+    T_OPEN,
+    U_STEP,
+    Plant,
+)
 from .observers import LinearObserver, linear_observer, neso_gains
 from .signals import disturbance, noise_per_step, trapezoid
 
-__all__ = ["simulate_neso", "joint_linear", "sign_offsets", "open_loop_run", "open_loop_run_at_rest",
-           "closed_loop_run", "step_of", "n_steps"]
+__all__ = [
+    "simulate_neso",
+    "joint_linear",
+    "sign_offsets",
+    "open_loop_run",
+    "open_loop_run_at_rest",
+    "closed_loop_run",
+    "step_of",
+    "n_steps",
+]
 
 
 def step_of(steps: int) -> float:
@@ -53,8 +73,19 @@ def n_steps(t_end: float, steps: int) -> int:
     return int(round(t_end / step_of(steps)))
 
 
-def simulate_neso(plant: Plant, omega: float, v_step, *, u=None, ref=None, dist=None, delta: float | None = None,
-                  b0: float | None = None, h: float | None = None, x0=None):
+def simulate_neso(
+    plant: Plant,
+    omega: float,
+    v_step,
+    *,
+    u=None,
+    ref=None,
+    dist=None,
+    delta: float | None = None,
+    b0: float | None = None,
+    h: float | None = None,
+    x0=None,
+):
     """The plant (with Coulomb friction) and the NESO together, open loop or in the ADRC loop.
 
     State (θ, ω, z1, z2, z3).  Plant: θ' = ω, ω' = −a ω + b (u + d) − b F_c σ, σ ∈ Sgn(ω);
@@ -101,7 +132,7 @@ def simulate_neso(plant: Plant, omega: float, v_step, *, u=None, ref=None, dist=
     b1, b2, b3 = neso_gains(omega, delta)
     dl2, dl3 = delta ** (1 - FAL_ALPHAS[1]), delta ** (1 - FAL_ALPHAS[2])
     al2, al3 = FAL_ALPHAS[1], FAL_ALPHAS[2]
-    kp, kd = OMEGA_C ** 2, 2 * OMEGA_C
+    kp, kd = OMEGA_C**2, 2 * OMEGA_C
     N = len(v_step)
     if (u is None) == (ref is None):
         raise ValueError("give exactly one of u (open loop) and ref (closed loop)")
@@ -117,7 +148,7 @@ def simulate_neso(plant: Plant, omega: float, v_step, *, u=None, ref=None, dist=
         if ae <= delta:
             f2, f3 = e / dl2, e / dl3
         else:
-            f2, f3 = math.copysign(ae ** al2, e), math.copysign(ae ** al3, e)
+            f2, f3 = math.copysign(ae**al2, e), math.copysign(ae**al3, e)
         return (om, -a * om + b * (uu + dd) - b * fc * sig, z2 - b1 * e, z3 - b2 * f2 + b0 * uu, -b3 * f3)
 
     ref = np.asarray(ref, dtype=float) if closed else np.zeros((N, 3, 3))
@@ -125,8 +156,9 @@ def simulate_neso(plant: Plant, omega: float, v_step, *, u=None, ref=None, dist=
     # p = (r, d, v) at the start, middle and end of each step
     stage_args = list(zip(*(zip(ref[:, j].tolist(), dist[:, j].tolist(), v) for j in range(3))))
     Bf = -b * fc * (-math.expm1(-a * h)) / a
-    X, sig = simulate_rk4_sign(field, (0.0,) * 5 if x0 is None else x0, stage_args, h,
-                               sign_index=None if fc == 0.0 else 1, sensitivity=Bf)
+    X, sig = simulate_rk4_sign(
+        field, (0.0,) * 5 if x0 is None else x0, stage_args, h, sign_index=None if fc == 0.0 else 1, sensitivity=Bf
+    )
     return X, sig
 
 
@@ -192,8 +224,15 @@ def sign_offsets(plant: Plant, obs: LinearObserver, v: np.ndarray) -> np.ndarray
     return np.stack(parts, axis=1) if parts else np.zeros((len(v), 0))
 
 
-def open_loop_run(name: str, bandwidth: float, plant: Plant, noise: np.ndarray | None, t_end: float = T_OPEN, *,
-                  steps: int = STEPS_PER_SAMPLE) -> dict:
+def open_loop_run(
+    name: str,
+    bandwidth: float,
+    plant: Plant,
+    noise: np.ndarray | None,
+    t_end: float = T_OPEN,
+    *,
+    steps: int = STEPS_PER_SAMPLE,
+) -> dict:
     """The step test of Figs 2.6–2.8: u = U_STEP from rest, observer ``name`` beside the plant.
 
     Parameters
@@ -228,12 +267,14 @@ def open_loop_run(name: str, bandwidth: float, plant: Plant, noise: np.ndarray |
         w = np.zeros((N, A.shape[0]))
         w[:, 1] = plant.b * U_STEP
         w[:, 2:] = np.outer(np.full(N, U_STEP), obs.Gu) + np.outer(v, obs.Gy)
-        X, sigma = simulate_linear_sign(A, Gam, K, np.zeros(A.shape[0]), h, np.repeat(w[:, None, :], 3, axis=1),
-                                        sign_offsets(plant, obs, v))
+        X, sigma = simulate_linear_sign(
+            A, Gam, K, np.zeros(A.shape[0]), h, np.repeat(w[:, None, :], 3, axis=1), sign_offsets(plant, obs, v)
+        )
         est = X[:, 2:4]
         sliding = float(np.mean(np.abs(sigma[1:, -1]) < 1.0 - SIGN_INTERIOR)) if obs.Gamma is not None else float("nan")
-    return dict(t=t, x=X[:, :2], est=est, e_pos=est[:, 0] - X[:, 0], e_vel=est[:, 1] - X[:, 1], sigma=sigma,
-                sliding=sliding)
+    return dict(
+        t=t, x=X[:, :2], est=est, e_pos=est[:, 0] - X[:, 0], e_vel=est[:, 1] - X[:, 1], sigma=sigma, sliding=sliding
+    )
 
 
 def open_loop_run_at_rest(name: str, bandwidth: float, noise: np.ndarray, *, steps: int = STEPS_PER_SAMPLE) -> dict:
@@ -278,8 +319,15 @@ def _stage_times(N: int, h: float) -> np.ndarray:
     return np.stack([t, t + h / 2, np.nextafter(t + h, -np.inf)], axis=1)
 
 
-def closed_loop_run(name: str, bandwidth: float, condition: str, noise: np.ndarray, t_end: float = T_CLOSED, *,
-                    steps: int = STEPS_PER_SAMPLE) -> dict:
+def closed_loop_run(
+    name: str,
+    bandwidth: float,
+    condition: str,
+    noise: np.ndarray,
+    t_end: float = T_CLOSED,
+    *,
+    steps: int = STEPS_PER_SAMPLE,
+) -> dict:
     """The closed-loop test of Figs 2.10–2.12 with the SMO (state feedback) or the NESO (ADRC).
 
     Parameters
@@ -306,7 +354,7 @@ def closed_loop_run(name: str, bandwidth: float, condition: str, noise: np.ndarr
     v = noise_per_step(noise, N, steps)
     t = h * np.arange(N + 1)
     r_grid = np.stack(trapezoid(t), axis=1)
-    kp, kd = OMEGA_C ** 2, 2 * OMEGA_C
+    kp, kd = OMEGA_C**2, 2 * OMEGA_C
     if name == "NESO":
         ts = _stage_times(N, h)
         ref = np.stack(trapezoid(ts), axis=2)

@@ -1,5 +1,6 @@
 """The test signals of the comparison study: held white measurement noise, the trapezoidal profile
 and the load-torque disturbance."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -59,8 +60,10 @@ def trapezoid(t, t0=None, distance=None, speed=None, accel=None):
     -------
     (ndarray, ndarray, ndarray)
     """
-    t0, distance, speed, accel = (PROFILE[k] if v is None else v for k, v in
-                                  (("t0", t0), ("distance", distance), ("speed", speed), ("accel", accel)))
+    t0, distance, speed, accel = (
+        PROFILE[k] if v is None else v
+        for k, v in (("t0", t0), ("distance", distance), ("speed", speed), ("accel", accel))
+    )
     t = np.asarray(t, dtype=float)
     ta = speed / accel
     tc = distance / speed - ta  # cruise duration
@@ -68,10 +71,17 @@ def trapezoid(t, t0=None, distance=None, speed=None, accel=None):
     t1, t2, t3 = ta, ta + tc, 2 * ta + tc
     acc = np.select([s < 0, s < t1, s < t2, s < t3], [0.0, accel, 0.0, -accel], 0.0)
     vel = np.select([s < 0, s < t1, s < t2, s < t3], [0.0, accel * s, speed, speed - accel * (s - t2)], 0.0)
-    d1 = 0.5 * accel * t1 ** 2
-    pos = np.select([s < 0, s < t1, s < t2, s < t3],
-                    [0.0, 0.5 * accel * s ** 2, d1 + speed * (s - t1),
-                     d1 + speed * tc + speed * (s - t2) - 0.5 * accel * (s - t2) ** 2], distance)
+    d1 = 0.5 * accel * t1**2
+    pos = np.select(
+        [s < 0, s < t1, s < t2, s < t3],
+        [
+            0.0,
+            0.5 * accel * s**2,
+            d1 + speed * (s - t1),
+            d1 + speed * tc + speed * (s - t2) - 0.5 * accel * (s - t2) ** 2,
+        ],
+        distance,
+    )
     return pos, vel, acc
 
 

@@ -1,5 +1,6 @@
 """The equal-noise rule of [48] made exact: each observer's one bandwidth parameter solved for so that
 its steady RMS velocity-estimation error under the noise alone equals the HGO's."""
+
 from __future__ import annotations
 
 import math
@@ -13,8 +14,9 @@ from .runs import open_loop_run_at_rest
 __all__ = ["noise_only_rms", "tune_equal_noise", "equal_noise_rule"]
 
 
-def noise_only_rms(name: str, bandwidth: float, noise: np.ndarray, *,
-                   steps: int = STEPS_PER_SAMPLE) -> tuple[float, float]:
+def noise_only_rms(
+    name: str, bandwidth: float, noise: np.ndarray, *, steps: int = STEPS_PER_SAMPLE
+) -> tuple[float, float]:
     """Steady-state RMS estimation errors (position, velocity) under the noise alone (plant at rest).
 
     Parameters
@@ -33,10 +35,9 @@ def noise_only_rms(name: str, bandwidth: float, noise: np.ndarray, *,
     return rms(run["t"], run["e_pos"], NOISE_WINDOW), rms(run["t"], run["e_vel"], NOISE_WINDOW)
 
 
-
-
-def tune_equal_noise(name: str, target: float, noise: np.ndarray, *,
-                     steps: int = STEPS_PER_SAMPLE) -> tuple[float, float]:
+def tune_equal_noise(
+    name: str, target: float, noise: np.ndarray, *, steps: int = STEPS_PER_SAMPLE
+) -> tuple[float, float]:
     """The bandwidth at which observer ``name``'s noise-only RMS velocity error equals ``target``.
 
     The noise RMS grows like a power of the observer's correction gain: the bandwidth for the
@@ -73,8 +74,9 @@ def tune_equal_noise(name: str, target: float, noise: np.ndarray, *,
     for _ in range(TUNE_MAX_ITER):
         x2 = min(hi, max(lo, x1 - g1 * (x1 - x0) / (g1 - g0) if g1 != g0 else x1))
         if x2 in (lo, hi) and x1 == x2:  # pushed against a bound twice: the target lies beyond it
-            raise ValueError(f"{name}: the noise RMS target {target:.4g} is not reached for bandwidths "
-                             f"{bw(lo):.4g}..{bw(hi):.4g}")
+            raise ValueError(
+                f"{name}: the noise RMS target {target:.4g} is not reached for bandwidths {bw(lo):.4g}..{bw(hi):.4g}"
+            )
         x0, g0, x1 = x1, g1, x2
         g1 = g(x1)
         if abs(x1 - x0) <= TUNE_XTOL:
