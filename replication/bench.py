@@ -74,7 +74,8 @@ def design_scaling() -> str:
         "Planted systems with an observer by construction (`replication.families`: p = 3, r~ = 1 (0 for darouach), "
         "r = n/2; lipschitz with gamma = 1e-3). "
         "Design: `replication.observers.core.design` with the chapter's spec (existence conditions in their "
-        "deciding form, Z2 by pole placement or, for lipschitz, the LMI; self-verification). Reference: three `numpy.linalg.svd(Sigma, "
+        "deciding form, Z2 by pole placement or, for lipschitz, the LMI; self-verification). Reference: three "
+        "`numpy.linalg.svd(Sigma, "
         "full_matrices=False)` of the same Σ. Best of 3 runs (1 for n ≥ 256).",
         "",
         "| kind | n | Σ | design [s] | 3 SVDs of Σ [s] | ratio | verified |",
@@ -224,7 +225,8 @@ def _cli_row(kind: str, spec, n: int, p: int, tmp: str, small: list) -> str:
     if r["rc"] == "timeout":
         return (
             head
-            + f" — | — | — | — | > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {CLI_TIMEOUT / svd_wall:.0f} (wall) | timeout |"
+            + f" — | — | — | — | > {CLI_TIMEOUT:g} | — | — | {svd_cpu:.2f} | > {CLI_TIMEOUT / svd_wall:.0f} (wall) | "
+            "timeout |"
         )
     read, design, write = _in_process(kind, path)
     return (

@@ -22,9 +22,9 @@ parameters 10 % above and below the observers' model.  Each run gives the RMS an
 ‖ẑ − z‖ over the steady window and, for the initial error, the settling time to
 ``SETTLING_FRACTION`` of ‖e(0)‖, and the transient peak relative to ‖e(0)‖; a run whose error
 ends ``PERF_DIVERGED`` times above both ‖e(0)‖ and its largest value over the first half of the
-run is marked diverged (growth, not a large but bounded response to noise).  Every threshold is named in :mod:`replication.tolerances` and fixed
-before any run; the signals, sizes and poles are the caller's (:class:`Setup`), recorded with
-the result.
+run is marked diverged (growth, not a large but bounded response to noise).  Every threshold is
+named in :mod:`replication.tolerances` and fixed before any run; the signals, sizes and poles
+are the caller's (:class:`Setup`), recorded with the result.
 
 The plants are simulated on their own (the observers do not act on them): linear and
 descriptor plants and the Lipschitz plant by ``scipy.integrate.solve_ivp`` (DOP853, split at
@@ -433,7 +433,8 @@ def _full_order(system, kind: str, n22) -> Candidate:
             raise ObserverDoesNotExist(
                 f"no stable full-order observer without output derivatives: its error obeys a neutral "
                 f"equation with the plant's difference operator e(t) - E^-1 F e(t - tau), of spectral radius "
-                f"{rho:.4g} >= 1, which output injection of y cannot change (its roots approach Re s = ln({rho:.4g})/tau)"
+                f"{rho:.4g} >= 1, which output injection of y cannot change (its roots approach Re s = "
+                f"ln({rho:.4g})/tau)"
             )
         EiA, EiC = np.linalg.solve(s.E, s.A), s.C
         pl = place_output_injection(EiA, EiC, baseline_poles(n22, s.n, ()), "E^-1 A - K C")
@@ -719,7 +720,8 @@ def compare(system, setup: Setup, *, scenarios=SCENARIOS) -> Comparison:
     ----------
     system : object
         A NeutralSystem, UnknownInputSystem, LinearSystem, LipschitzSystem or DescriptorSystem
-        of :mod:`replication.systems`: the observers' model (and, unperturbed, the plant).  A LipschitzSystem needs its ``f``.
+        of :mod:`replication.systems`: the observers' model (and, unperturbed, the plant).  A
+        LipschitzSystem needs its ``f``.
     setup : Setup
     scenarios : sequence of Scenario, optional
 

@@ -127,7 +127,8 @@ def velocity_error_reduced() -> Step:
             "approximation de_omega/dt = d(omega)/dt - K_omega sgn(e_f) and (A.8) gains the forcing term "
             "d(omega)/dt."
         ),
-        counterexample="D = 0, sum T_n = 0, T_L/J = 1: with the first two terms neglected de_omega/dt = -1 - K_omega sgn(e_f).",
+        counterexample="D = 0, sum T_n = 0, T_L/J = 1: with the first two terms neglected de_omega/dt = -1 - K_omega "
+        "sgn(e_f).",
         related=(),
     )
 

@@ -88,7 +88,8 @@ def eq_3_14a():
             "differs from (3.7)'s N P E + J C - P A by -2 J C (residual left by the zero test)."
         ),
         correction="(3.14a): (N P E + J C - P A) x(t), as in (3.7) and (3.16).",
-        counterexample="p=r=n=1, 2n=2: N=[[0]], P=[[0]], J=[[1]], C=[[1,0]]: printed J-term -J C=[[-1,0]] vs +J C=[[1,0]].",
+        counterexample="p=r=n=1, 2n=2: N=[[0]], P=[[0]], J=[[1]], C=[[1,0]]: printed J-term -J C=[[-1,0]] vs +J "
+        "C=[[1,0]].",
     )
 
 

@@ -344,7 +344,8 @@ def reduction_4_52():
         expected="verified after correction",
         outcome=o,
         detail=(
-            "Exact rank functions: with L2 = I the row [C A, C D] = C [A, D] - ... is removed by s[C 0] - C[sI - A, -D] "
+            "Exact rank functions: with L2 = I the row [C A, C D] = C [A, D] - ... is removed by s[C 0] - C[sI - A, "
+            "-D] "
             "so rank LHS(4.48)(s) = rank[sI - A, D; C, 0](s) for all s; RHS(4.48) = n + rank CD = n + q under (4.51) "
             "with D of full column rank."
         ),

@@ -177,7 +177,8 @@ def eq_5_31_to_5_37():
         outcome=o,
         detail=(
             "Second block row of Condition 3 with P_i = L_i - E_i C (zero tests): with K2 = J2 - N22 E2 as in (5.32) "
-            "the residual -N21 (L1 - E1 C) remains; the identity holds either as N21 L1 + N22 L2 = L2 A - [E2 K2][CA; C] "
+            "the residual -N21 (L1 - E1 C) remains; the identity holds either as N21 L1 + N22 L2 = L2 A - [E2 K2][CA; "
+            "C] "
             "with K2 = J2 - N21 E1 - N22 E2 (the Ch. 4 form (4.39), from which (5.35), (5.36) follow by M1, M2 and "
             "(5.37) holds with I - L+L), or as printed with K2 = J2 - N22 E2 - N21 (E1 - G) (L1 = G C), from which "
             "post-multiplication by [M2, I - M2 L2] gives (5.36), (5.37) exactly, but then (5.35) is replaced by "

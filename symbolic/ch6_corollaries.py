@@ -361,7 +361,8 @@ def corollary_3():
             "(6.73)' refers to the unnumbered Condition 2 of Corollary 3; the G of (6.70) is not the G of "
             "(6.10)."
         ),
-        counterexample="Q_u2 is (r-q) x (n+q) and Q1^-1 Q_u1 is (n+q) x (n+q): their difference is undefined for r - q != n + q.",
+        counterexample="Q_u2 is (r-q) x (n+q) and Q1^-1 Q_u1 is (n+q) x (n+q): their difference is undefined for r - q "
+        "!= n + q.",
         related=("ch6.cor3",),
     )
 

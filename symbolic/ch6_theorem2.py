@@ -527,7 +527,8 @@ def thm2_iff():
         outcome=o,
         detail="Exact instances (solvable: rank[Psi2;Sigma] = rank Sigma; detectable: exact PBH test): "
         + "; ".join(rows),
-        correction="Condition 2 is the corrected (6.24) (no row [L2 0]); with the printed (6.24) the 'if' fails (ch6.cond2_printed).",
+        correction="Condition 2 is the corrected (6.24) (no row [L2 0]); with the printed (6.24) the 'if' fails "
+        "(ch6.cond2_printed).",
         related=("ch6.thm2_iff", "ch6.cond_6_23", "ch6.cond_6_24"),
     )
 

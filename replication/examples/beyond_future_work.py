@@ -198,13 +198,16 @@ def sampled_findings(st: dict, law: dict, saw: dict, desc: dict) -> list[str]:
     l0, l1 = law["laws"][("deadbeat", False)], law["laws"][("deadbeat", True)]
     g0 = law["laws"][("gao", False)]
     out = [
-        f"**Discrete-time design (ZOH model of the PMSM, h = {fmt_num(law['h'])} pu = {fmt_num(law['h'] * tb, 3)} ms).** "
+        f"**Discrete-time design (ZOH model of the PMSM, h = {fmt_num(law['h'])} pu = {fmt_num(law['h'] * tb, 3)} "
+        "ms).** "
         f"The Design Algorithm with N22 Schur: N22 = {fmt_num(dd.design.n22_eigenvalues[0].real, 6)} = "
         f"exp(−0.15 h), margin 1 − |λ| = {fmt_num(dd.n22.margin, 3)}, Theorem 1's residuals "
         f"{fmt_num(max(dd.design.residuals().values()), 2)} (the equations of Chapter 4 with the sampled A, B, D).",
-        "**§6.4 sampled.** The descriptor example's ZOH model (E = [I 0] after x = V [ω; d]) designed in discrete time: "
+        "**§6.4 sampled.** The descriptor example's ZOH model (E = [I 0] after x = V [ω; d]) designed in discrete "
+        "time: "
         + "; ".join(f"h = {fmt_num(k)}: {v}" for k, v in desc.items())
-        + ". In continuous time the unknown input d(t) and y(t) = C̄ ω + W d enter the same instant; sampled, d[k] moves "
+        + ". In continuous time the unknown input d(t) and y(t) = C̄ ω + W d enter the same instant; sampled, d[k] "
+        "moves "
         "ω[k+1] through ∫ e^{Ās} ds D, and Theorem 1's equations lose their solution.",
         f"**Discrete switching law (proved band).** e_y[k+1] = a e_y − σ sgn e_y + d with σ = Γ1 h = "
         f"{fmt_num(GAMMA1 * law['h'], 3)}: the equivalent-control step "
@@ -217,9 +220,12 @@ def sampled_findings(st: dict, law: dict, saw: dict, desc: dict) -> list[str]:
         f"({'checked' if l0['e1_ok'] else 'VIOLATED'}; e_1 at the end {fmt_num(l0['e1_end'], 3)}). The switching part "
         "only widens the band against an unknown d: its use is reaching from far away.",
         f"**Sampled data (naive vs discrete design).** At h = 1 pu ({fmt_num(tb, 3)} ms) the steady peak-to-peak speed "
-        f"error after the load step is {fmt_num(eu, 3)} pu for the forward-Euler observer, {fmt_num(ho, 3)} for the held-input "
-        f"discretisation and {fmt_num(di, 3)} for the discrete design (only the decayed initial error: the ZOH model is "
-        f"exact at the samples). The Euler observer's error stops being negligible ({fmt_num(NEGLIGIBLE_FRACTION * 100)} % "
+        f"error after the load step is {fmt_num(eu, 3)} pu for the forward-Euler observer, {fmt_num(ho, 3)} for the "
+        "held-input "
+        f"discretisation and {fmt_num(di, 3)} for the discrete design (only the decayed initial error: the ZOH model "
+        "is "
+        "exact at the samples). The Euler observer's error stops being negligible "
+        f"({fmt_num(NEGLIGIBLE_FRACTION * 100)} % "
         f"of the 1 pu reference, the reading of Fig. 4.6's 'negligible') at h = {fmt_num(st['h_chatter'], 4)} pu = "
         f"{fmt_num(st['h_chatter'] * tb, 3)} ms (bisection) and diverges beyond h_div = min 2|Re λ|/|λ|² over eig N = "
         f"{fmt_num(st['h_div'], 4)} pu = {fmt_num(st['h_div'] * tb, 3)} ms (computed: the spectral radius of I + h N "
@@ -228,7 +234,8 @@ def sampled_findings(st: dict, law: dict, saw: dict, desc: dict) -> list[str]:
         f"**Fig. 4.6's saw-tooth and App. C's discretization chatter.** Sampled, Γ1 sgn(e_y) is Gao's law with "
         f"a = 1 + h N11 and σ = Γ1 h: on Chapter 4's illustration (sign held every {fmt_num(saw['h_s'] * 1e6)} µs) the "
         f"saw-tooth's peak-to-peak is {fmt_num(saw['measured_pp'], 3)} against σ = {fmt_num(saw['sigma'], 3)}, and its "
-        f"amplitude {fmt_num(saw['measured'], 3)} lies within the band theorem's Δ = {fmt_num(saw['predicted'], 3)}. The "
+        f"amplitude {fmt_num(saw['measured'], 3)} lies within the band theorem's Δ = {fmt_num(saw['predicted'], 3)}. "
+        "The "
         "naive Euler observer's e_y stays within the band computed from its own disturbance at every h of the grid "
         f"where 0 ≤ a ≤ 1 ({sum(b.get('holds', False) for b in st['band_check'])} of "
         f"{sum(b.get('checked', False) for b in st['band_check'])}): the saw-tooth is the quasi-sliding band of the "

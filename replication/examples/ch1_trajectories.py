@@ -367,11 +367,13 @@ def _fig13_claims(obs, t) -> tuple[dict, ErrorPortrait]:
             and abs(st["angle"]) >= st["omega_min"] * T_END
             and st["enveloped"]
             and st["nT"] < st["n0"],
-            display=f"e x e' = e'Qe is {'definite' if st['definite'] else 'indefinite'}, so the angle turns at a rate of "
+            display=f"e x e' = e'Qe is {'definite' if st['definite'] else 'indefinite'}, so the angle turns at a rate "
+            "of "
             f"at least {fmt_num(st['omega_min'], 4)} rad/s without end; e(0) = (1, 1): it winds monotonically "
             f"({sense}) through {fmt_num(abs(st['angle']), 4)} rad "
             f"({fmt_num(turns, 3)} turns) in {T_END:g} s while ||e|| falls from {fmt_num(st['n0'], 4)} to "
-            f"{st['nT']:.2e} inside kappa exp({fmt_num(st['alpha'], 4)} t) ||e(0)|| (kappa = {fmt_num(st['kappa'], 4)}); "
+            f"{st['nT']:.2e} inside kappa exp({fmt_num(st['alpha'], 4)} t) ||e(0)|| (kappa = "
+            f"{fmt_num(st['kappa'], 4)}); "
             f"||e(t)|| is {'non-increasing' if st['norm_monotone'] else 'not monotone (A - K C is not normal)'}. "
             f"The observer simulated on the plant (u = sin t) reproduces the error equation to {sim_dev:.1e}.",
             depends_on=("ch1.plant", "ch1.luenberger_poles", "ch1.e0"),

@@ -651,7 +651,8 @@ def _utkin_claims(rng) -> dict:
     worst = lambda key: max((r[key] for r in ok_rows), default=float("nan"))
     desc = (
         f"{len(met)} of {len(rows)} random systems met the reaching condition M > |A21 xbar1 + A22 ybar| along "
-        f"the run; {len(ok_rows)} of them reached ybar = 0 (t_s in [{fmt_num(min((r['ts'] for r in ok_rows), default=np.nan), 3)}, "
+        f"the run; {len(ok_rows)} of them reached ybar = 0 (t_s in "
+        f"[{fmt_num(min((r['ts'] for r in ok_rows), default=np.nan), 3)}, "
         f"{fmt_num(max((r['ts'] for r in ok_rows), default=np.nan), 3)}] s) and stayed (max |ybar| after t_s "
         f"{worst('ybar_after'):.1e}); the coefficient of v in (2.71) is -I. Integrator note: at the arrival "
         f"instant of the last surface (l = 2) an already-sliding component is off its surface by up to "
@@ -693,7 +694,8 @@ def _utkin_claims(rng) -> dict:
     out["ch2.utkin_kalman"] = Recomputed(
         None,
         note=(
-            "Needs a noise model (process and measurement covariances) and a rule for extracting v_eq from the switching "
+            "Needs a noise model (process and measurement covariances) and a rule for extracting v_eq from the "
+            "switching "
             "signal (a low-pass filter), none of which the thesis gives; the statement cites [33] without conditions."
         ),
     )
@@ -729,7 +731,8 @@ def ch2_baseline_findings() -> list[str]:
         "(2.67)-(2.68) needs the measured output as a block of the state. Read literally, the mismatch equations "
         "(2.70)-(2.71) keep the terms B1 u and (B2 - I) u (claim `ch2.utkin_2_67_68`). With the output-based change "
         "[x1; y] = T x every later step, signs included, holds (claims `ch2.utkin_2_70_72` to `ch2.utkin_2_74`).",
-        "**The lemma after (2.55) is an equivalence.** For C = [I_m 0], (C, A) is observable exactly when (A12, A22) is, "
+        "**The lemma after (2.55) is an equivalence.** For C = [I_m 0], (C, A) is observable exactly when (A12, A22) "
+        "is, "
         "and their unobservable modes coincide (PBH); a campaign on random integer systems found no exception in "
         "either direction (claim `ch2.ro_lemma`).",
     ]

@@ -96,7 +96,8 @@ def example_claims() -> dict[str, Recomputed]:
         "ch2.darouach_example": Recomputed(
             ok,
             depends_on=("ch2.darouach_example",),
-            display=f"N = {fmt_matrix(d.N)}, E = {fmt_matrix(d.E)}, J = {fmt_matrix(d.J)}, H = {fmt_matrix(d.H)}; distance "
+            display=f"N = {fmt_matrix(d.N)}, E = {fmt_matrix(d.E)}, J = {fmt_matrix(d.J)}, H = {fmt_matrix(d.H)}; "
+            "distance "
             f"from the hand-derived family {fam:.1e}; Theorem 2 residuals "
             + ", ".join(f"{k} {v:.1e}" for k, v in d.residuals().items()),
         )

@@ -360,17 +360,22 @@ def findings(sys_, des, conds, sim, full) -> list[str]:
     root, k_chain = neutral_chain_root(sys_, TAU, k=10)
     return [
         f"**The example plant is not stable as a neutral system.** The difference operator x̃(t) − Ẽ⁻¹F̃ x̃(t − τ) has "
-        f"spectral radius ρ(Ẽ⁻¹F̃) = {fmt_num(rho)} > 1, so for every delay τ > 0 the characteristic roots of (3.1) form a "
+        f"spectral radius ρ(Ẽ⁻¹F̃) = {fmt_num(rho)} > 1, so for every delay τ > 0 the characteristic roots of (3.1) "
+        "form a "
         f"chain with Re s → ln({fmt_num(rho)})/τ > 0: the open-loop plant is unstable for every τ. "
         f"With τ = {fmt_num(TAU)} s, Newton's method started on the asymptote finds the characteristic root "
         f"s = {fmt_num(root.real)} {'+' if root.imag >= 0 else '-'} {fmt_num(abs(root.imag))}i (chain index {k_chain}; "
         f"ln 2/τ = {fmt_num(np.log(rho) / TAU)}). In the simulation the jump of x̃' at t = 0 "
         f"({fmt_num(jumps[0], 3)}) reappears at every multiple of τ, multiplied by F̃: "
-        f"|Δx̃'(kτ)| = {', '.join(fmt_num(x, 3) for x in jumps)} for k = 0…{len(jumps) - 1}. The thesis does not say so. "
+        f"|Δx̃'(kτ)| = {', '.join(fmt_num(x, 3) for x in jumps)} for k = 0…{len(jumps) - 1}. The thesis does not say "
+        "so. "
         "The observer is unaffected: its error equation (3.21) does not involve the plant, so ẑ − z → 0 while z grows.",
-        f"**Full simulation agrees with the error equation.** Simulating (3.1) by the method of steps and the observer (3.2) "
-        f"with J_d y(t − τ) and the sgn term, the error ẑ − z coincides with the solution of (3.21) from the same e(0) to "
-        f"{fmt_num(e_full_vs_err, 2)} (max abs over 10 s), and sliding starts at t = {fmt_num(full['obs'].reaching_times[0])} s.",
+        "**Full simulation agrees with the error equation.** Simulating (3.1) by the method of steps and the observer "
+        "(3.2) "
+        "with J_d y(t − τ) and the sgn term, the error ẑ − z coincides with the solution of (3.21) from the same e(0) "
+        "to "
+        f"{fmt_num(e_full_vs_err, 2)} (max abs over 10 s), and sliding starts at t = "
+        f"{fmt_num(full['obs'].reaching_times[0])} s.",
         p_rank_finding(des, "§3.4", direct.neutral_direct(sys_, des.r_tilde)),
         exact_agreement_finding(conds.values(), "§3.4"),
     ]

@@ -787,7 +787,8 @@ def speed_step_claims(run, cex, evidence: str | None = None) -> dict[str, Recomp
         ),
         "ch4.speed_rise_time": Recomputed(
             bool(ok and _approx(m["speed_rise_s"], 0.1)),
-            display=f"10–90 % rise of ω: {fmt_num(m['speed_rise_s'] * 1e3, 4)} ms (ideal first-order loop α_s/(s + α_s): "
+            display=f"10–90 % rise of ω: {fmt_num(m['speed_rise_s'] * 1e3, 4)} ms (ideal first-order loop α_s/(s + "
+            "α_s): "
             f"{fmt_num(ideal_speed * 1e3, 4)} ms; {state})",
             counterexample=None if ok else cex,
             depends_on=("ch4.controllers",),

@@ -177,7 +177,8 @@ def findings(des, drive_des, primary: dict, variant: dict, viability: dict, fit:
         viability_finding(drive_des, primary, viability),
         printed_model_finding(fit),
         f"**The machine's own load direction admits no observer.** For D = [0; 0; −1/J_m] of (4.57a), Theorem 2's "
-        f"(4.45) fails (rank {phys.lhs_rank} vs {phys.rhs_rank}, margin {phys.margin:.3g}; the design refuses). The design "
+        f"(4.45) fails (rank {phys.lhs_rank} vs {phys.rhs_rank}, margin {phys.margin:.3g}; the design refuses). The "
+        "design "
         f"of §4.4.4 exists only because D gets n_d = n_q = 0.0001 in the current equations, which (4.53) does not "
         f"have; with the physical load the observer leaves the surface after the load step "
         f"(run with (4.55) fed by ω: max |e_y| {pmsm.load_step_metrics(variant['fig45'])['after']['max_abs_ey']:.3g}).",
@@ -186,7 +187,8 @@ def findings(des, drive_des, primary: dict, variant: dict, viability: dict, fit:
         f"{ch4_drive.E10:g} is {rcc['decay_factor_needed']:.3g} times larger. (4.20) holds at t = 0 (η up to "
         f"{rcc['eta_max']:.3g}/pu, mostly from N12 e_1, not from Γ1); the first arrival at "
         f"{primary['fig42'].reaching_time_s * 1e3:.4g} ms is a crossing, and sliding lasts only from "
-        f"{pmsm.sustained_sliding_from(primary['fig42']) * 1e3:.4g} ms, once e_1 has decayed through the linear dynamics.",
+        f"{pmsm.sustained_sliding_from(primary['fig42']) * 1e3:.4g} ms, once e_1 has decayed through the linear "
+        "dynamics.",
         f"**The observer the drive runs** is designed from the machine's parameters: E = "
         f"{fmt_matrix(drive_des.matrices['E'], 4)}, N = {fmt_matrix(drive_des.matrices['N'], 4)} (from the printed "
         f"matrices: E = {fmt_matrix(des.matrices['E'], 4)}, N = {fmt_matrix(des.matrices['N'], 4)}).",
@@ -296,7 +298,8 @@ FIGURES = [
     FigureSpec(
         "fig4_2",
         "e_y(t), e_1(t) and the phase plane from e_y(0) = 0.005, e_1(0) = 0.0055 (machine at rest), "
-        "under the readings ω̂ and ω in (4.55) (ch4.reading.sensorless, ch4.reading.measured_speed); first arrival and the start of sustained sliding marked.",
+        "under the readings ω̂ and ω in (4.55) (ch4.reading.sensorless, ch4.reading.measured_speed); first arrival and "
+        "the start of sustained sliding marked.",
         _FIG_CLAIMS["fig4_2"],
         _COMMON + ("ch4.fig42_operating_point",),
         quote="It can be seen that sliding occurs on the plane e_y(t) = 0.",

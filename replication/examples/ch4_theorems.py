@@ -34,7 +34,10 @@ assert {N22_ANY, N22_SOME} <= set(READINGS)
 
 
 def _fmt(s: UnknownInputSystem) -> str:
-    return f"A = {fmt_matrix(s.A)}, B = {fmt_matrix(s.B)}, C = {fmt_matrix(s.C)}, D = {fmt_matrix(s.D)}, L = {fmt_matrix(s.L)}"
+    return (
+        f"A = {fmt_matrix(s.A)}, B = {fmt_matrix(s.B)}, C = {fmt_matrix(s.C)}, D = {fmt_matrix(s.D)}, "
+        f"L = {fmt_matrix(s.L)}"
+    )
 
 
 def _draw(rng):
@@ -298,7 +301,8 @@ def model_claims() -> dict[str, Recomputed]:
             counterexample=None
             if all(x == 0 for x in diff)
             else "(4.53b) carries +ω L_d i_d/L_q, (4.54b) -(L_d/L_q) ω i_d",
-            note="The ω i_d term changes sign between (4.53b) and (4.54b) (the standard model has the minus sign of (4.54b)).",
+            note="The ω i_d term changes sign between (4.53b) and (4.54b) (the standard model has the minus sign of "
+            "(4.54b)).",
         )
     }
     dec = [

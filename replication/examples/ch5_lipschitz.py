@@ -954,7 +954,8 @@ def _thm1_claims(lmi: dict, th1: dict) -> dict:
         ),
         note=(
             f"With Condition 1 read as the proof reads it (e_1 → 0), sufficiency holds: e_y = 0 after t_s and e_1 → 0 "
-            f"give e → 0, as the run shows. Read literally it fails: with f = 0 (the robot's linear part) and the free parameters giving "
+            "give e → 0, as the run shows. Read literally it fails: with f = 0 (the robot's linear part) and the free "
+            "parameters giving "
             f"N = {fmt_matrix(lit.N, 3)}, Gamma1 = {GAMMA1:g} (Condition 3: relative residual "
             f"{condition3_residual(s, lit):.1e}; "
             f"Condition 2 with eta = Gamma1 for every e(0), since N12 = 0), from e(0) = (1, 1, 1) e_y reaches 0 at "
@@ -1086,7 +1087,8 @@ def _thm2_claim(lmi: dict, th2: dict, th1: dict) -> Recomputed:
         ),
         depends_on=("ch5.robot", "ch5.small_gain", "ch5.sim", "ch5.lmi", "ch5.counterexamples"),
         note=(
-            f"Theorem 2 states no condition on Gamma1, Z1 (N11, N12) or e(0), but its proof uses ||f̃|| <= gamma ||e_1||, "
+            "Theorem 2 states no condition on Gamma1, Z1 (N11, N12) or e(0), but its proof uses ||f̃|| <= gamma "
+            "||e_1||, "
             f"which Condition B gives only when e_y = 0 (xi - xihat = [0; e]). Sampled at the certificate "
             f"({ly['samples']} draws each): on the surface V' <= e_1^T Theta e_1 held in all draws "
             f"({ly['on_surface_violations']} violations; max eig Theta = {_f3(ly['max_eig_theta'])}); off it, "
@@ -1133,7 +1135,8 @@ def _lmi_claims(lmi: dict) -> dict:
             f"robot, z = (x2, x3, x4): R and F22 are {m}x{m}, G2 is {k}x{m}, so G2^T R = ({m}x{k})({m}x{m}) "
             f"is undefined; for any r >= 1, G2^T R needs 2r = p - p~ and I_r needs r = p - p~"
         ),
-        note="The derived LMI (module replication.observers.lipschitz) is used instead; see ch5.lmi_F22T_R, ch5.lmi_I_r.",
+        note="The derived LMI (module replication.observers.lipschitz) is used instead; see ch5.lmi_F22T_R, "
+        "ch5.lmi_I_r.",
     )
     out["ch5.lmi_F22T_R"] = Recomputed(
         rel < IDENTITY_TOL,
@@ -1167,7 +1170,8 @@ def _lmi_claims(lmi: dict) -> dict:
             f"Sigma^+)}}[I_r; 0], to {res29:.1e}; R^-1 G is ({m}x{m})({d.G.shape[0]}x{s.r}): not conformable"
         ),
         correction="(5.29): E2 = {Psi Sigma^+ + R^-1 T (I_2r - Sigma Sigma^+)}[I_r; 0] (printed R^-1 G; Z2 = R^-1 T)",
-        note="G is the p~ x r matrix of L1 = G C (5.6); K2 below (5.30) has R^-1 T, as (5.40) with Z2 = R^-1 T requires.",
+        note="G is the p~ x r matrix of L1 = G C (5.6); K2 below (5.30) has R^-1 T, as (5.40) with Z2 = R^-1 T "
+        "requires.",
     )
     Pq = d.P[1:]
     res28 = float(np.max(np.abs(Pq - (bl["P1"] - Z2 @ bl["P2"]))))
@@ -1298,7 +1302,8 @@ def printed_lmi_claim() -> Recomputed:
     for c in cx:
         w, d = c["witness"], c["data"]
         parts.append(
-            f"form '{c['form']}': A = {fmt_matrix(np.array(c['system'].A))}, C = {fmt_matrix(np.array(c['system'].C))}, "
+            f"form '{c['form']}': A = {fmt_matrix(np.array(c['system'].A))}, C = "
+            f"{fmt_matrix(np.array(c['system'].C))}, "
             f"L = {fmt_matrix(np.array(c['system'].L))}, f = 0, γ = {w['gamma']}: (5.18a), (5.18b) hold, F22 = "
             f"{fmt_value(d['F22'])}, G2 = {fmt_value(d['G2'])}; at R = {sp_str(w['R'])}, T = {sp_str(w['T'])}, "
             f"β1 = {w['beta1']}, β2 = {w['beta2']} the printed LMI holds (exactly; largest eigenvalue "
@@ -1360,7 +1365,8 @@ def _detectability_claims(lmi: dict, pub: dict) -> dict:
                 + ", ".join(_modes(d.N_blocks[d.r_tilde :, d.r_tilde :]) for d in robots)
             ),
             note=(
-                "Theta - (R N22 + N22^T R) = R P1 P1^T R/beta1 + T P2 P2^T T^T/beta2 + gamma^2(beta1 + beta2) I >= 0, so "
+                "Theta - (R N22 + N22^T R) = R P1 P1^T R/beta1 + T P2 P2^T T^T/beta2 + gamma^2(beta1 + beta2) I >= 0, "
+                "so "
                 "Theta < 0 gives R N22 + N22^T R < 0 with R > 0: N22 is Hurwitz and (F22, G2) detectable. Hence, given "
                 "(5.18a), Condition C implies (5.44) and so (5.18b) (ch5.proof.eq_5_43_5_47): (5.18b) is redundant in "
                 "Theorem 2."
@@ -1436,7 +1442,8 @@ def _findings(lmi: dict, th1: dict, pub: dict, lips: dict) -> list[str]:
     sl, pl = th1["slide"], th1["plain"]
     return [
         (
-            f"**The published benchmark (g = {GAIN_PUBLISHED}) has no design by Theorem 2.** Condition C (the derived LMI) "
+            f"**The published benchmark (g = {GAIN_PUBLISHED}) has no design by Theorem 2.** Condition C (the derived "
+            "LMI) "
             f"is infeasible for z = (x3, x4) and z = (x2, x3, x4); bisection gives gamma* = {_f3(e34['gstar'])} and "
             f"{_f3(e234['gstar'])} ({e34['solves']} and {e234['solves']} LMI solves on [0, {BISECTION_HI:g}], relative "
             f"accuracy {BISECTION_REL:g}; infeasible at (1 + {2 * BISECTION_REL:g}) gamma*: "
@@ -1444,7 +1451,8 @@ def _findings(lmi: dict, th1: dict, pub: dict, lips: dict) -> list[str]:
             "The two functionals give almost the same gamma* because their e_1 = (e_x3, e_x4) obey the same structure: "
             "the second "
             "column of N22 is (1, 0) for every Z2, so sigma_min(N22) <= 1 and, for gamma > 1, a linear f of Lipschitz "
-            "constant gamma destabilises (5.43) whatever Z2 is (ch5.not_sufficient_5_18b): the unstructured problem the LMI "
+            "constant gamma destabilises (5.43) whatever Z2 is (ch5.not_sufficient_5_18b): the unstructured problem "
+            "the LMI "
             f"solves has its threshold in [{_f3(e34['gstar'])}, 1], and the LMI is nearly tight for it."
         ),
         (
@@ -1452,13 +1460,17 @@ def _findings(lmi: dict, th1: dict, pub: dict, lips: dict) -> list[str]:
             f"|phi| <= g |x3 - x̂3| is structured; the LMI of Condition C with f̃ replaced by this polytope (vertices "
             f"theta = ±{GAIN_PUBLISHED}) is feasible for z = (x2, x3, x4): Z2 = {fmt_matrix(st['Z2'], 3)}, eig N22 = "
             f"{_modes(pub['d_structured'].N_blocks[1:, 1:])}, certificate margin {_f3(st['margin'])} (re-checked: "
-            f"{'holds' if st['holds'] else 'FAILS'}, max eigenvalue {st['max_eig']:.2e}). Simulated with Gamma1 = {GAMMA1:g}: "
-            f"e_y = 0 from t_s = {_f3(sr['reaching'])} s (max |e_y| after: {_ey_after_reaching(sr):.1e}), ||e({T_END:g} s)|| = "
+            f"{'holds' if st['holds'] else 'FAILS'}, max eigenvalue {st['max_eig']:.2e}). Simulated with Gamma1 = "
+            f"{GAMMA1:g}: "
+            f"e_y = 0 from t_s = {_f3(sr['reaching'])} s (max |e_y| after: {_ey_after_reaching(sr):.1e}), "
+            f"||e({T_END:g} s)|| = "
             f"{_enorm(sr):.1e}. Condition C is sufficient only, and conservative for structured nonlinearities."
         ),
         (
-            f"**Sliding versus no sliding (the comparison §7.2 asks for).** With the same N (Z1 = 0, Z2 from the LMI at "
-            f"g = {GAIN_SMALL}), the sliding observer reaches e_y = 0 at {_f3(sl['reaching'])} s and ||e({T_END:g} s)|| = "
+            "**Sliding versus no sliding (the comparison §7.2 asks for).** With the same N (Z1 = 0, Z2 from the LMI "
+            "at "
+            f"g = {GAIN_SMALL}), the sliding observer reaches e_y = 0 at {_f3(sl['reaching'])} s and ||e({T_END:g} "
+            "s)|| = "
             f"{_enorm(sl):.1e}; without the switching term (Gamma = 0) ||e({T_END:g} s)|| = {_enorm(pl):.3g}, because "
             f"N11 = F11 = {_f3(e234['design'].N_blocks[0, 0])} leaves N a slow mode ({_modes(e234['design'].N)}): the "
             "sliding term, not N, makes this design converge. A Luenberger-type functional observer with Z1, Z2 chosen "
@@ -1466,10 +1478,13 @@ def _findings(lmi: dict, th1: dict, pub: dict, lips: dict) -> list[str]:
             "ch5.thm1_necessity)."
         ),
         (
-            f"**Condition B on the example (sampled).** Over {lips['small']['count']} pairs in the box |xi_i| <= pi, the "
-            f"largest ratio ||f(xi) - f(xihat)||/||xi - xihat|| is {_f3(lips['small']['estimate'])} for g = {GAIN_SMALL} "
+            f"**Condition B on the example (sampled).** Over {lips['small']['count']} pairs in the box |xi_i| <= pi, "
+            "the "
+            f"largest ratio ||f(xi) - f(xihat)||/||xi - xihat|| is {_f3(lips['small']['estimate'])} for g = "
+            f"{GAIN_SMALL} "
             f"and {_f3(lips['published']['estimate'])} for g = {GAIN_PUBLISHED} (z = (x2, x3, x4); median ratio "
-            f"{lips['small']['quartiles'][1]:.3g} and {lips['published']['quartiles'][1]:.3g}): a lower bound that reaches "
+            f"{lips['small']['quartiles'][1]:.3g} and {lips['published']['quartiles'][1]:.3g}): a lower bound that "
+            "reaches "
             "gamma = g, consistent with Condition B."
         ),
         (
@@ -1492,8 +1507,10 @@ def _figures() -> list[FigureSpec]:
         spec(
             "fig5_robot_errors",
             "Beyond the thesis (Chapter 5 has no example): the robot with g = 0.333, z = (x2, x3, "
-            "x4), u = sin t. The sliding variable e_y, the link-angle error e_x3 and ||e|| (log scale) for the observer "
-            "designed by Condition C with the switching term (Gamma1 = 1), the same observer without it (Gamma = 0), and "
+            "x4), u = sin t. The sliding variable e_y, the link-angle error e_x3 and ||e|| (log scale) for the "
+            "observer "
+            "designed by Condition C with the switching term (Gamma1 = 1), the same observer without it (Gamma = 0), "
+            "and "
             "a Luenberger-type functional observer (Gamma = 0, eig N = {-1, -2, -3}, N22 unstable).",
             ("ch5.thm1_sufficiency", "ch5.thm1_necessity", "ch5.eq_5_27_5_28"),
             base + ("ch5.lmi", "ch5.counterexamples"),
@@ -1501,7 +1518,8 @@ def _figures() -> list[FigureSpec]:
         spec(
             "fig5_gamma_margin",
             "The margin t of the derived LMI of Condition C (R <= I, R >= tI, M <= -tI) against the "
-            "Lipschitz constant gamma, for both functionals of the robot; gamma* (bisection) marked, with the published "
+            "Lipschitz constant gamma, for both functionals of the robot; gamma* (bisection) marked, with the "
+            "published "
             "gamma = 3.33, the second system's 0.333 and the bound gamma = 1 above which no Z2 can work for every f.",
             ("ch5.not_sufficient_5_18b", "ch5.cond_C_hurwitz"),
             ("ch5.robot", "ch5.gamma", "ch5.functionals", "ch5.lmi"),
@@ -1509,7 +1527,8 @@ def _figures() -> list[FigureSpec]:
         spec(
             "fig5_thm2_counterexample",
             "Theorem 2 tested: Conditions A, B, C hold (g = 0.333, z = (x2, x3, x4)); e_y(t) "
-            "and ||e(t)|| for Z1 = 0, Gamma1 = 1 and for Z1 giving N11 = +1 with Gamma1 = 2 (converge) and Gamma1 = 0.5 "
+            "and ||e(t)|| for Z1 = 0, Gamma1 = 1 and for Z1 giving N11 = +1 with Gamma1 = 2 (converge) and Gamma1 = "
+            "0.5 "
             "(diverges; the run stops at ||e|| = 1000).",
             ("ch5.thm2",),
             base + ("ch5.lmi", "ch5.counterexamples"),
@@ -1517,7 +1536,8 @@ def _figures() -> list[FigureSpec]:
         spec(
             "fig5_published_robot",
             "The published robot (g = 3.33), where Condition C fails: ||e(t)|| for z = (x3, x4) "
-            "with N22 placed at {-1, -2} ignoring f, under a linear f of Lipschitz constant 3.33 (diverges) and under the "
+            "with N22 placed at {-1, -2} ignoring f, under a linear f of Lipschitz constant 3.33 (diverges) and under "
+            "the "
             "robot's own f (converges); and the sliding observer for z = (x2, x3, x4) designed by the structured LMI "
             "(e_y and ||e||).",
             ("ch5.not_sufficient_5_18b",),
@@ -1526,7 +1546,8 @@ def _figures() -> list[FigureSpec]:
         spec(
             "fig5_theorem1",
             "Theorem 1 tested: (a) Gamma = 0 with N Hurwitz and N22 unstable: e_y crosses zero and never "
-            "slides, ||e|| -> 0, while the solution of (5.17) with f~ = 0 diverges; (b) Condition 1 read literally: f = 0, "
+            "slides, ||e|| -> 0, while the solution of (5.17) with f~ = 0 diverges; (b) Condition 1 read literally: f "
+            "= 0, "
             "N22 with eigenvalue 0: after t_s, e_1' = 0 but e_1 stays (1, 1).",
             ("ch5.thm1_necessity", "ch5.thm1_sufficiency"),
             base + ("ch5.counterexamples",),

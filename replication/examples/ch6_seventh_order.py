@@ -486,7 +486,8 @@ def findings(sys_, des, ex, conds, full) -> list[str]:
         f"**Full simulation with unknown inputs.** The descriptor variable is x = V1 ξ1 + V2 ξ2 with V1, V2 "
         f"orthonormal bases of the row space and the null space of E (dimensions 4 and 3); E x' = A x + B u fixes "
         f"ξ1' = (E V1)⁻¹(A V1 ξ1 + A V2 ξ2 + B u) and leaves ξ2 free: it is the unknown input. With the declared "
-        f"ξ2(t), the observer (6.3) sees only y and u; sliding starts at t = {fmt_num(full['obs'].reaching_times[0])} s "
+        f"ξ2(t), the observer (6.3) sees only y and u; sliding starts at t = {fmt_num(full['obs'].reaching_times[0])} "
+        "s "
         f"and ||ẑ − z|| at 10 s is {np.linalg.norm(full['e'][-1]):.1e} (max |z| over the run: "
         f"{fmt_num(np.abs(full['z']).max(), 3)}; eigenvalues of the ξ1 dynamics: "
         f"{', '.join(fmt_complex(z) for z in sorted(full['eig_plant'], key=lambda z: (z.real, z.imag)))}). "
@@ -623,7 +624,8 @@ def _unprinted_finding(des, ex) -> str:
     r = des.residuals()
     return (
         "**Quantities §6.4 does not print** (exact, with Z1 = Z2 = 0): "
-        f"M = {fmt_exact(ex['M'])}, T = {fmt_exact(ex['T'])}, P = {fmt_exact(ex['P'])}. Residuals of Theorem 1 in floating "
+        f"M = {fmt_exact(ex['M'])}, T = {fmt_exact(ex['T'])}, P = {fmt_exact(ex['P'])}. Residuals of Theorem 1 in "
+        "floating "
         "point: " + ", ".join(f"{k} {v:.1e}" for k, v in r.items()) + "; in exact arithmetic N P E + J C − P A, "
         f"H − P B and P E + M C − L are {'all exactly zero' if _exact_residuals_zero(ex) else 'NOT zero'}."
     )

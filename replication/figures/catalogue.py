@@ -41,22 +41,30 @@ THESIS_FIGURES = (
     ("6.1", "Error Trajectory for $e_1$, and $e_y$", 148),
     (
         "C.1",
-        "Block Diagram of ideal sliding mode control loop. A discontinuous controller forces the output $x(t)$ of the plant to exactly track the desired trajectory $x_d(t)$. No chattering occurs since the control loop is free of unmodelled dynamics",
+        "Block Diagram of ideal sliding mode control loop. A discontinuous controller forces the output $x(t)$ of the "
+        "plant to exactly track the desired trajectory $x_d(t)$. No chattering occurs since the control loop is free "
+        "of unmodelled dynamics",
         166,
     ),
     (
         "C.2",
-        "Ideal sliding mode in first-order system. State $x(t)$ converges to the desired $x_d(t)$ in finite time, i.e. $s(t) = 0$ after $t \\approx 0.45s$. Thereafter, control $u(t)$ switches with infinite frequency and shows as a black area. Equivalent control $u_{eq}$ is drawn as a dashed line (a) output and desired output, (b) control inputs and sliding variable",
+        "Ideal sliding mode in first-order system. State $x(t)$ converges to the desired $x_d(t)$ in finite time, i.e. "
+        "$s(t) = 0$ after $t \\approx 0.45s$. Thereafter, control $u(t)$ switches with infinite frequency and shows as "
+        "a black area. Equivalent control $u_{eq}$ is drawn as a dashed line (a) output and desired output, (b) "
+        "control inputs and sliding variable",
         168,
     ),
     (
         "C.3",
-        "Control loop with actuator dynamics in ideal control design. Sliding mode does not occur since the actuator dynamics are excited by the fast switching of the discontinuous controller, leading to chattering in the loop",
+        "Control loop with actuator dynamics in ideal control design. Sliding mode does not occur since the actuator "
+        "dynamics are excited by the fast switching of the discontinuous controller, leading to chattering in the loop",
         169,
     ),
     (
         "C.4",
-        "Chattering in first-order system with second-order actuator dynamics, under discontinuous control. After switches in control $u(t)$, actuator output, $w(t)$ lags behind, leading to oscillatory system trajectories. (a) output and desired output, (b) control inputs and sliding variable",
+        "Chattering in first-order system with second-order actuator dynamics, under discontinuous control. After "
+        "switches in control $u(t)$, actuator output, $w(t)$ lags behind, leading to oscillatory system trajectories. "
+        "(a) output and desired output, (b) control inputs and sliding variable",
         170,
     ),
 )
@@ -105,9 +113,11 @@ TEXT_QUOTES = {
     "1.4": "it can be seen from Figure 1.4 that the error trajectory does approach the origin, however does so in an "
     "oscillatory manner. The Sliding Mode Observer error equation e_1(t) approaches zero in finite time, while "
     "e_2(t) approaches zero as time approaches infinity.",
-    "2.6": "Figure 2.6 shows the position and velocity estimation errors for the nominal plant in terms of the tracking "
+    "2.6": "Figure 2.6 shows the position and velocity estimation errors for the nominal plant in terms of the "
+    "tracking "
     "errors for y and ŷ.",
-    "2.7": "Figure 2.7 illustrates the tracking errors for plants with added coulomb friction, clearly demonstrating that "
+    "2.7": "Figure 2.7 illustrates the tracking errors for plants with added coulomb friction, clearly demonstrating "
+    "that "
     "NESO and SMO are much more robust than HGO in the presence of disturbance.",
     "2.8": "Figure 2.8 illustrates the simulation results for the plant with a 100% increase of inertia.",
     "2.10": "Both control systems appear to have similar output responses for the nominal plant.",
@@ -115,15 +125,19 @@ TEXT_QUOTES = {
     "apparent, indicating that NESO-based design has inherent robustness against the uncertainties.",
     "2.12": "as soon as unknown friction or disturbances are introduced, the differences between NESO and SMO become "
     "apparent",
-    "3.1": "As can be seen in Fig 3.1, the initial error in e_y(t) is dragged towards the plane e_y(t) = 0 in finite time "
+    "3.1": "As can be seen in Fig 3.1, the initial error in e_y(t) is dragged towards the plane e_y(t) = 0 in finite "
+    "time "
     "and e(t) slides along the plane e_y(t) = 0 towards the origin.",
-    "6.1": "As can be seen in Fig 6.1, the initial error in e_y(t) is dragged towards the plane e_y(t) = 0 in finite time "
+    "6.1": "As can be seen in Fig 6.1, the initial error in e_y(t) is dragged towards the plane e_y(t) = 0 in finite "
+    "time "
     "and e(t) slides along the plane e_y(t) = 0 towards the origin.",
-    "C.2": "After reaching the sliding manifold s(t) = 0 at t ≈ 0.45s, system trajectory x(t) coincides exactly with the "
+    "C.2": "After reaching the sliding manifold s(t) = 0 at t ≈ 0.45s, system trajectory x(t) coincides exactly with "
+    "the "
     "desired x_d(t), and control w(t) is switched at very high frequency, creating a solidly black area. For "
     "illustration, Figure C.2(b) shows equivalent control w_eq(t) in (C.15) as a white dashed line in this black "
     "area.",
-    "C.4": "Figure C.4(a) depicts output x(t) oscillating around the desired x_d(t) after t ≈ 0.5s. In Figure C.4(b) control u(t) switches at finite frequency (solid line), whereas output w(t) of the actuator "
+    "C.4": "Figure C.4(a) depicts output x(t) oscillating around the desired x_d(t) after t ≈ 0.5s. In Figure C.4(b) "
+    "control u(t) switches at finite frequency (solid line), whereas output w(t) of the actuator "
     "(dotted line) clearly cannot follow the steps in control command u(t).",
 }
 

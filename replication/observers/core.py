@@ -116,7 +116,8 @@ def sliding_gain_matrix(spec: Spec, r_tilde: int, sliding_gain=None, Gamma1=None
         g = 1.0 if sliding_gain is None else sliding_gain
         if isinstance(g, bool) or not isinstance(g, (int, float, np.floating)) or not (np.isfinite(g) and g > 0):
             raise InvalidSystem(
-                f"sliding_gain: must be a positive finite number (Gamma1 = {spec.gamma_sign:+d}·sliding_gain·I), got {g!r}"
+                f"sliding_gain: must be a positive finite number (Gamma1 = {spec.gamma_sign:+d}·sliding_gain·I), got "
+                f"{g!r}"
             )
         return spec.gamma_sign * float(g) * np.eye(r_tilde)
     G1 = linalg.as_float_matrix(Gamma1, "Gamma1") if r_tilde else np.zeros((0, 0))

@@ -789,7 +789,8 @@ def printed_lmi_conforms(p_minus_pt: int, r: int) -> tuple[bool, str]:
     """
     ok = 2 * r == p_minus_pt and r == p_minus_pt
     why = (
-        f"R F22 is {p_minus_pt}×{p_minus_pt}; G2ᵀ R needs G2ᵀ ({p_minus_pt}×{2 * r}) times R ({p_minus_pt}×{p_minus_pt}), "
+        f"R F22 is {p_minus_pt}×{p_minus_pt}; G2ᵀ R needs G2ᵀ ({p_minus_pt}×{2 * r}) times R "
+        f"({p_minus_pt}×{p_minus_pt}), "
         f"conformable only if 2r = p − p̃; the identity is I_r = I_{r}, which needs r = p − p̃"
     )
     return ok, why

@@ -137,7 +137,8 @@ def markdown() -> str:
         f"Exact reaching time |e_y(0)|/0.3 = {TS_EXACT:.15g} s. solve_ivp gets np.sign in its right-hand side "
         f"and a budget of {BUDGET_S:g} s wall time per run.",
         "",
-        "| method | RHS evaluations | steps | matrix exponentials | wall time [s] | reaching time [s] | max abs(e_y) after reaching | status |",
+        "| method | RHS evaluations | steps | matrix exponentials | wall time [s] | reaching time [s] | max abs(e_y) "
+        "after reaching | status |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:

@@ -171,7 +171,8 @@ def _b11_b13_claim(facts: list[Facts]) -> Recomputed:
         Ao, A21, Au = _observable_blocks(cex.drawn)
         text = (
             f"{cex.drawn.describe()} ({ranks_text(cex)}): in observable coordinates A_o = {fmt_exact(Ao)}, A_21 = "
-            f"{fmt_exact(A21)}, A_obar = {fmt_exact(Au)}; A_obar X - X A_o = -A_21 has no solution, so the unobservable "
+            f"{fmt_exact(A21)}, A_obar = {fmt_exact(Au)}; A_obar X - X A_o = -A_21 has no solution, so the "
+            "unobservable "
             "subspace ker O(C, A) has no A-invariant complement and no nonsingular T gives (B.13a)"
             + ("" if sp.Matrix(cex.drawn.A.tolist()).is_diagonalizable() else "; A is not even diagonalisable")
         )

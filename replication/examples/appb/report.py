@@ -57,7 +57,8 @@ def findings(facts: list[Facts]) -> list[str]:
         f"{'every' if remedy else 'NOT every'} draw.",
         f"**(B.13a) is not the dual of (B.9a).** Transposing (B.9a) gives Ā = [Ā_o 0; Ā_21 Ā_ō]; the block-diagonal "
         f"form printed needs an A-invariant complement of the unobservable subspace, which exists for {bd} of the "
-        f"{len(sel)} unobservable draws (decided exactly); by Roth's theorem it can be missing only when the observable "
+        f"{len(sel)} unobservable draws (decided exactly); by Roth's theorem it can be missing only when the "
+        "observable "
         "and unobservable parts share an eigenvalue (claim `appb.B11_B13`).",
         f"**Floating point agrees with exact arithmetic.** linalg.rank_decision gives the exact rank of every "
         f"controllability and observability matrix of the {len(facts)} draws: {'yes' if agree else 'NO'} "

@@ -148,8 +148,10 @@ def _b5_claim() -> Recomputed:
     )
     ev = (
         f"With A = diag(1, 2), T1 = [1 1; 0 1]: T1 A T1^-1 = {fmt_exact(Tw * Aw * Tw.inv())}, T1^-1 A T1 = "
-        f"{fmt_exact(Tw.inv() * Aw * Tw)}. With B = [1; 1], C = [1 0] the system has C(sI-A)^-1 B = {transfer_function(Aw, Bw, Cw)}; "
-        f"the realisation (B.5)-(B.6) as printed has {transfer_function(wA, wB, Cw * Tw)}, so it would not even keep the "
+        f"{fmt_exact(Tw.inv() * Aw * Tw)}. With B = [1; 1], C = [1 0] the system has C(sI-A)^-1 B = "
+        f"{transfer_function(Aw, Bw, Cw)}; "
+        f"the realisation (B.5)-(B.6) as printed has {transfer_function(wA, wB, Cw * Tw)}, so it would not even keep "
+        "the "
         "input/output behaviour §B.1.1 promises. The printed T1 A T1^-1 is the A-term of the other convention "
         "x̂ = T2 x."
     )

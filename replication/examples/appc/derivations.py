@@ -148,7 +148,8 @@ def _check_c14_c15() -> tuple[Check, Check]:
 
 
 def _check_stability_remark() -> Check:
-    """'with a < 0 the plant (C.1) is unstable': the free response x0 e^{at} for every a < 0, and for the example's a."""
+    """'with a < 0 the plant (C.1) is unstable': the free response x0 e^{at} for every a < 0, and for the
+    example's a."""
     t = sp.Symbol("t", positive=True)
     a_neg = sp.Symbol("a", negative=True)
     lim_neg = sp.limit(sp.exp(a_neg * t), t, sp.oo)

@@ -50,14 +50,17 @@ def findings(ideal, ideal2, ts, ts_closed, act, act2, all_stats, eul) -> list[st
         "exactly. The 'black area' of Fig. C.2 is this switching at the sampling rate.",
         f"**Chattering against bandwidth** (on [{WINDOW_BW[0]:g}, {WINDOW_BW[1]:g}] s). "
         + "; ".join(
-            f"omega = {w:g}: {fmt_num(all_stats[w]['frequency'], 4)} Hz = {fmt_num(2 * np.pi * all_stats[w]['frequency'] / w, 3)} "
+            f"omega = {w:g}: {fmt_num(all_stats[w]['frequency'], 4)} Hz = "
+            f"{fmt_num(2 * np.pi * all_stats[w]['frequency'] / w, 3)} "
             f"omega/(2pi), max|s| = {fmt_num(all_stats[w]['amplitude'], 3)}, RMS {fmt_num(all_stats[w]['rms'], 3)}"
             for w in oms
         )
-        + ". The frequency grows in proportion to omega and the amplitude falls like 1/omega: a faster actuator reduces "
+        + ". The frequency grows in proportion to omega and the amplitude falls like 1/omega: a faster actuator "
+        "reduces "
         "chattering but never removes it.",
         "**Text not counted as claims.** §C.1.1 prints the parameter bounds as 'a^-1 <= a <= a^+' and '0 < b^-1 <= b' "
-        "(read: a^-, b^-); §C.1.3 says Fig. C.4 shows 'system (C.15)' under control (C.5), but (C.15) is the equivalent "
+        "(read: a^-, b^-); §C.1.3 says Fig. C.4 shows 'system (C.15)' under control (C.5), but (C.15) is the "
+        "equivalent "
         "control, the system is (C.1); (C.10) bounds |a x| by a^+ x_d^+, which needs |x| <= x_d^+ (here x stays in "
         "[0, 1] before reaching and equals x_d after).",
     ]

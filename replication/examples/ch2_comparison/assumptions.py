@@ -112,7 +112,8 @@ ASSUMPTIONS = [
         f"otherwise; d = {FAL_DELTA:g} rad; beta1 = 3 w, beta2 = 3 w^2 d^(1/2), beta3 = w^3 d^(3/4); b0 = b "
         "nominal; w set by the equal-noise rule.",
         "Han's ESO with the fal exponents 1, 1/2, 1/4 (J. Han, 'From PID to active disturbance rejection "
-        "control', IEEE Trans. Ind. Electron. 56(3), 2009). The beta's are scaled so that inside the linear segment the NESO is "
+        "control', IEEE Trans. Ind. Electron. 56(3), 2009). The beta's are scaled so that inside the linear segment "
+        "the NESO is "
         "the linear ESO with all poles at -w, so w is a bandwidth comparable with the HGO's. The linear segment "
         "exists to bound the gain where the error is dominated by noise, so its width is the noise level. Only "
         "b0 is known: 'it does not assume the knowledge of the plant dynamics'.",
@@ -127,7 +128,8 @@ ASSUMPTIONS = [
         f"{CHAPTER}.equal_noise",
         "Equal-noise rule: with the plant at rest and the noise alone, each observer's RMS velocity-estimation "
         f"error on [{NOISE_WINDOW[0]:g}, {NOISE_WINDOW[1]:g}] s is made equal (to {TUNE_XTOL:g} in log bandwidth) to "
-        "the HGO's, by solving for the SMO's lambda and the ESOs' w (secant iteration on log RMS vs the log of the correction gain).",
+        "the HGO's, by solving for the SMO's lambda and the ESOs' w (secant iteration on log RMS vs the log of the "
+        "correction gain).",
         "'To make the comparison fair, the parameters of the observers are adjusted so that their sensitivities "
         "to the measurement noise are roughly the same' (§2.3.5). Velocity is the estimated (unmeasured) state; "
         "the SMO passes the position noise through while sliding, whatever lambda, so position cannot be "

@@ -104,8 +104,10 @@ def open_claims(m: dict, tune: dict) -> dict:
             f"{fmt_num(acc['pos'], 3)}, velocity {fmt_num(acc['vel'], 3)}; spread of noise-only RMS: position "
             f"{fmt_num(sens['pos'], 3)}, velocity {fmt_num(sens['vel'], 3)} (velocity equalised by the tuning rule)",
             f"in steady state ({SS_WINDOW[0]:g}-{SS_WINDOW[1]:g} s) the error not explained by the noise is below "
-            f"{NOISE_EXPLAINED:g} of the noise-only RMS for every observer and both states ('perform well'), and the largest "
-            f"over smallest steady RMS error and noise-only RMS are at most {ROUGHLY_SAME:g} for both states ('roughly the "
+            f"{NOISE_EXPLAINED:g} of the noise-only RMS for every observer and both states ('perform well'), and the "
+            "largest "
+            f"over smallest steady RMS error and noise-only RMS are at most {ROUGHLY_SAME:g} for both states ('roughly "
+            "the "
             "same'). The velocity noise-only RMS is equal by the tuning rule, so the independent content is the rest.",
             _OL_DEPS,
         )
@@ -161,7 +163,8 @@ def open_claims(m: dict, tune: dict) -> dict:
     rc[P + "concl_much_better"] = _claim(
         all(v > MUCH for r in agg.values() for v in r.values()),
         "; ".join(_fmt_ratios(f"HGO/{o} aggregate RMS", agg[o]) for o in agg),
-        f"over the three open-loop tests the HGO's aggregate position and velocity errors exceed both the NESO's and the "
+        "over the three open-loop tests the HGO's aggregate position and velocity errors exceed both the NESO's and "
+        "the "
         f"SMO's by more than a factor {MUCH:g} ('much better').",
         _OL_DEPS + (f"{CHAPTER}.friction", f"{CHAPTER}.inertia"),
     )

@@ -132,7 +132,8 @@ def gains_text(tune: dict) -> str:
     bw = tune["bandwidth"]
     s, n, l = smo(bw["SMO"]).params, neso_gains(bw["NESO"]), leso(bw["LESO"]).params
     return (
-        f"HGO eps = {fmt_num(1 / bw['HGO'], 4)} s (h1 = {fmt_num(2 * bw['HGO'], 4)}, h2 = {fmt_num(bw['HGO'] ** 2, 4)}); "
+        f"HGO eps = {fmt_num(1 / bw['HGO'], 4)} s (h1 = {fmt_num(2 * bw['HGO'], 4)}, h2 = "
+        f"{fmt_num(bw['HGO'] ** 2, 4)}); "
         f"SMO lambda = {fmt_num(s['lambda'], 4)} rad/s (L1 = {fmt_num(s['L1'], 4)}, M = {fmt_num(s['M'], 3)} rad/s); "
         f"NESO w = {fmt_num(bw['NESO'], 4)} rad/s (beta1 = {fmt_num(n[0], 4)}, beta2 = {fmt_num(n[1], 4)}, "
         f"beta3 = {fmt_num(n[2], 4)}, delta = {fmt_num(FAL_DELTA, 3)} rad, b0 = {fmt_num(NOMINAL.b, 3)}); "
