@@ -15,7 +15,7 @@ from pathlib import Path
 os.environ["NIKRAZ_REPLICATION_CACHE"] = tempfile.mkdtemp(prefix="claims-cache-")
 atexit.register(shutil.rmtree, os.environ["NIKRAZ_REPLICATION_CACHE"], ignore_errors=True)
 
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))

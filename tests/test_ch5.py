@@ -48,7 +48,8 @@ def test_lmi_certificates_recheck_by_eigenvalues(res):
     for fn, entry in res.data["lmi"].items():
         d, bl = entry["design"], entry["blocks"]
         c = d.stabilisation.certificate
-        M = lp.lmi_matrix(c["R"], c["T"], c["beta1"], c["beta2"], bl["F22"], bl["G2"], bl["P1"], bl["P2"], ex.GAIN_SMALL)
+        M = lp.lmi_matrix(c["R"], c["T"], c["beta1"], c["beta2"], bl["F22"], bl["G2"], bl["P1"], bl["P2"],
+                          ex.GAIN_SMALL)
         assert np.max(np.linalg.eigvalsh((M + M.T) / 2)) < -LMI_RECHECK_RTOL * np.linalg.norm(M, 2), fn
         assert np.min(np.linalg.eigvalsh(c["R"])) > LMI_RECHECK_RTOL and min(c["beta1"], c["beta2"]) > 0, fn
         rt = d.r_tilde
@@ -91,7 +92,6 @@ def test_free_parameter_observer_matches_the_design(res):
         o = core.assemble(lp.SPEC, s, Z1=d.Z1, Z2=d.Z2, Gamma1=d.Gamma[:d.r_tilde], verified=verified)
         for k in ("N", "J", "H", "E", "P", "Gamma", "K_surface", "G"):
             assert np.allclose(getattr(o, k), getattr(d, k), atol=1e-12), k
-    zh, y = np.array([0.3, -1.0, 2.0]), np.array([0.5, 1.5])
     sim = ex.closed_loop(s, d, "same", t_end=0.05)
     assert np.allclose(sim["ey"][-1], d.sliding_variable(sim["zhat"][-1], sim["x"][-1] @ s.C.T))
     nec = res.data["th1"]["nec"]  # Γ = 0 and an unstable N22: only unverified

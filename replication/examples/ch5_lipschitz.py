@@ -923,7 +923,7 @@ def _rank_claim(lmi: dict) -> Recomputed:
 
 def _thm1_claims(lmi: dict, th1: dict) -> dict:
     s = lmi["z234"]["small"]
-    sl, lit, lr = th1["slide"], th1["lit"], th1["lit_run"]
+    lit, lr = th1["lit"], th1["lit_run"]
     e1_end = lr.x[-1, 1:]
     e1dot_end = lit.N[1:, 1:] @ e1_end
     runs = th1["sufficiency"]
@@ -1021,7 +1021,7 @@ def _necessity_claim(lmi: dict, th1: dict) -> Recomputed:
 
 def _thm2_claim(lmi: dict, th2: dict, th1: dict) -> Recomputed:
     bad, good = th2["runs"][THM2_GAMMA1_SMALL], th2["runs"][THM2_GAMMA1_LARGE]
-    bs, gs, sl = bad["sim"], good["sim"], th1["slide"]
+    bs, sl = bad["sim"], th1["slide"]
     ly = th2["lyap"]
     d = bad["design"]
     sm = bad["smooth"]
@@ -1111,7 +1111,7 @@ def _lmi_claims(lmi: dict) -> dict:
     s, d, bl = e234["small"], e234["design"], e234["blocks"]
     cert = d.stabilisation.certificate
     R, T, b1, b2 = cert["R"], cert["T"], cert["beta1"], cert["beta2"]
-    m, n, k = R.shape[0], s.n, bl["G2"].shape[0]
+    m, k = R.shape[0], bl["G2"].shape[0]
     M = lp.lmi_matrix(R, T, b1, b2, bl["F22"], bl["G2"], bl["P1"], bl["P2"], GAIN_SMALL)
     schur = M[:m, :m] - M[:m, m:] @ np.linalg.solve(M[m:, m:], M[m:, :m])
     Z2 = np.linalg.solve(R, T)
@@ -1488,7 +1488,7 @@ def _findings(lmi: dict, th1: dict, pub: dict, lips: dict) -> list[str]:
             "gamma = g, consistent with Condition B."
         ),
         (
-            f"**LMI margin against gamma.** The margin t of the derived LMI "
+            "**LMI margin against gamma.** The margin t of the derived LMI "
             + ("decreases monotonically" if np.all(np.diff(e234["margins"]) <= LMI_MARGIN) else "is NOT monotone")
             + " on the grid, from "
             f"{_f3(e234['margins'][0])} at gamma = {GAMMA_GRID[0]:g} to 0 at gamma*; it is 0 (infeasible) at "

@@ -50,7 +50,7 @@ from ..tolerances import (
 )
 from .backends import ExactOps, FloatOps, block
 from .partition import Partition, partition_L
-from .record import ObserverDesign, Verification, relative_residual
+from .record import ObserverDesign, Verification
 from .spec import Skeleton, Spec
 from .stabilisation import GivenZ2, Stabilisation, StabilisationContext
 

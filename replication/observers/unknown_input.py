@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import linalg
 from ..conditions import Condition, Form, Role, crhp_rank_equality, rank_equality, region_text, theorem2_conditions
 from ..lazy import lazy_import
 from ..systems import UnknownInputSystem

@@ -62,8 +62,8 @@ Assumptions (the thesis leaves these open or is inconsistent):
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Mapping
 
 import numpy as np
 
