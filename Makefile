@@ -43,10 +43,9 @@ mutants: $(STAMP)
 	$(PY) tests/mutants.py
 
 # ruff (pinned in constraints.txt) with the rules and line length of pyproject.toml's [tool.ruff].
-# Until issue 19's final whole-tree pass (ruff format, ruff check --fix, then the long strings by hand),
-# LINT_DEFERRED rules are not enforced and the format is not checked; that pass sets LINT_DEFERRED to
-# nothing and LINT_FORMAT to yes (`make lint LINT_DEFERRED= LINT_FORMAT=yes` shows what it has left).
-LINT_DEFERRED ?= E501,E702
+# Every selected rule is enforced and the format of replication/ and symbolic/ is checked (issue 19);
+# LINT_DEFERRED=<rules> (comma-separated) skips rules and LINT_FORMAT=no the format check, for a local look.
+LINT_DEFERRED ?=
 LINT_FORMAT ?= yes
 .PHONY: lint
 lint: $(STAMP)

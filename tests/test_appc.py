@@ -93,7 +93,8 @@ def _relay_reference(omega, t_end):
     M, a, b = appc.M_GAIN, appc.A_PLANT, appc.B_PLANT
     t0, y, u, switches = 0.0, np.array([appc.X0, 0.0, 0.0]), -M, []
     while t0 < t_end:
-        f = lambda t, z, u=u: [a * z[0] + b * z[1] + appc.disturbance(t), z[2], omega ** 2 * (u - z[1]) - 2 * omega * z[2]]
+        f = lambda t, z, u=u: [a * z[0] + b * z[1] + appc.disturbance(t), z[2],
+                               omega ** 2 * (u - z[1]) - 2 * omega * z[2]]
         ev = lambda t, z: np.sin(t) - z[0]
         ev.terminal, ev.direction = True, -np.sign(u)
         sol = solve_ivp(f, (t0, t_end), y, events=ev, rtol=1e-12, atol=1e-14, method="DOP853")

@@ -267,7 +267,8 @@ def test_reduced_order_steps_on_a_numeric_instance():
     and the printed (2.51) fails."""
     r = np.random.default_rng(1)
     m, k, q = 2, 3, 1
-    A11, A12, A21, A22 = r.standard_normal((m, m)), r.standard_normal((m, k)), r.standard_normal((k, m)), r.standard_normal((k, k))
+    A11, A12 = r.standard_normal((m, m)), r.standard_normal((m, k))
+    A21, A22 = r.standard_normal((k, m)), r.standard_normal((k, k))
     B1, B2, L = r.standard_normal((m, q)), r.standard_normal((k, q)), r.standard_normal((k, m))
     xm, xu, xuh, u = r.standard_normal(m), r.standard_normal(k), r.standard_normal(k), r.standard_normal(q)
     xm_dot = A11 @ xm + A12 @ xu + B1 @ u
@@ -387,5 +388,6 @@ def test_figures_1_3_and_1_4_are_deterministic(ch1_result, tmp_path):
         outs = []
         for sub in ("a", "b"):
             mod.make(light, tmp_path / sub, name)
-            outs.append([(tmp_path / sub / "figures" / kind / f"{name}.{kind}").read_bytes() for kind in ("pdf", "svg")])
+            outs.append([(tmp_path / sub / "figures" / kind / f"{name}.{kind}").read_bytes()
+                         for kind in ("pdf", "svg")])
         assert outs[0] == outs[1] and all(len(b) > 1000 for b in outs[0])

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from replication.bench import SECTIONS, replace_section
 
-DOC = "# Benchmarks\n\nintro\n\n## A\n\nrow a\n\n## The design through the command line\n\nold 1\nold 2\n\n## C\n\nrow c\n"
+DOC = ("# Benchmarks\n\nintro\n\n## A\n\nrow a\n\n## The design through the command line\n\n"
+       "old 1\nold 2\n\n## C\n\nrow c\n")
 
 
 def test_a_section_is_replaced_up_to_the_next_heading_and_the_others_are_kept():

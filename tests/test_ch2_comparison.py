@@ -54,13 +54,17 @@ def test_linear_scheme_equals_the_reference_integrator():
     w = np.zeros((N, 4))
     w[:, 1] = plant.b * cmp.U_STEP
     w[:, 3] = obs.Gu[1] * cmp.U_STEP
-    X, S = cmp.simulate_linear_sign(A, Gam, K, x0, cmp.H, np.repeat(w[:, None, :], 3, axis=1), cmp.sign_offsets(plant, obs, v))
+    X, S = cmp.simulate_linear_sign(A, Gam, K, x0, cmp.H, np.repeat(w[:, None, :], 3, axis=1),
+                                    cmp.sign_offsets(plant, obs, v))
     Ts = cmp.NOISE_TS
-    left = lambda t: noise[np.clip(np.ceil(np.asarray(t) / Ts - 1e-9).astype(int) - 1, 0, None)]  # value on (jTs, (j+1)Ts]
-    ref = simulate_sliding(A, Gam, K, x0, N * cmp.H, cmp.H, w=lambda t: w[0], w_many=lambda ts: np.tile(w[0], (len(ts), 1)),
+    # the noise value on (jTs, (j+1)Ts]
+    left = lambda t: noise[np.clip(np.ceil(np.asarray(t) / Ts - 1e-9).astype(int) - 1, 0, None)]
+    ref = simulate_sliding(A, Gam, K, x0, N * cmp.H, cmp.H,
+                           w=lambda t: w[0], w_many=lambda ts: np.tile(w[0], (len(ts), 1)),
                            c=lambda t: np.array([0.0, -float(left(t))]),
                            c_many=lambda ts: np.stack([np.zeros(len(ts)), -left(ts)], axis=1))
-    print(f"reference: {ref.n_steps} steps for {N}; SMO on its surface on {np.mean(np.abs(S[1:, 1]) < 1):.3f} of the steps")
+    print(f"reference: {ref.n_steps} steps for {N}; "
+          f"SMO on its surface on {np.mean(np.abs(S[1:, 1]) < 1):.3f} of the steps")
     assert ref.n_steps == N, "an arrival inside a step: the test premise does not hold"
     assert np.max(np.abs(X - ref.x)) <= SAME_SCHEME * np.max(np.abs(ref.x))
     assert np.all(np.abs(S[1:, 1]) < 1)  # sliding throughout: the case tests the implicit selection
@@ -89,7 +93,8 @@ def test_friction_below_breakaway_sticks_in_both_integrators(u):
     A, Gam, K = cmp.joint_linear(plant, cmp.hgo())
     w = np.zeros((N, 4))
     w[:, 1], w[:, 3] = plant.b * u, plant.b * u
-    X, S = cmp.simulate_linear_sign(A, Gam, K, np.zeros(4), cmp.H, np.repeat(w[:, None, :], 3, axis=1), np.zeros((N, 1)))
+    X, S = cmp.simulate_linear_sign(A, Gam, K, np.zeros(4), cmp.H, np.repeat(w[:, None, :], 3, axis=1),
+                                    np.zeros((N, 1)))
     assert np.max(np.abs(X[:, :2])) <= STUCK
     assert np.allclose(S[1:, 0], u / plant.coulomb)  # the friction torque balances u exactly
     Xn, sn = cmp.simulate_neso(plant, 55.0, np.zeros(N), u=u)
@@ -234,6 +239,7 @@ def test_figures_are_written_deterministically(result, tmp_path):
 
 
 def test_no_machine_paths_in_the_text(result, verdicts):
-    text = " ".join([*result.findings, *(f.caption for f in result.figures), *(a.text + a.why for a in result.assumptions),
+    text = " ".join([*result.findings, *(f.caption for f in result.figures),
+                     *(a.text + a.why for a in result.assumptions),
                      *(v.note or "" for v in verdicts.values()), *(v.recomputed for v in verdicts.values())])
     assert "/work" not in text and "/tmp" not in text and "/home" not in text

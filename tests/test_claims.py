@@ -27,7 +27,8 @@ def test_printed_integers_must_match_the_exact_recomputation():
     c = PrintedClaim("x.b", "", "[-4 0]", "matrix")
     assert decide(c, Recomputed(np.array([[-4.0, 0.0]]), exact=sp.Matrix([[-4, 0]]))).verdict == REPRODUCED
     # within the half-unit rule but not exactly equal: an exact recomputation decides
-    assert decide(c, Recomputed(np.array([[-4.2, 0.0]]), exact=sp.Matrix([[sp.Rational(-21, 5), 0]]))).verdict == DIFFERS
+    rec = Recomputed(np.array([[-4.2, 0.0]]), exact=sp.Matrix([[sp.Rational(-21, 5), 0]]))
+    assert decide(c, rec).verdict == DIFFERS
 
 
 def test_erratum_needs_a_residual_the_recomputed_value_does_not_have():

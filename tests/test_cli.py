@@ -40,7 +40,8 @@ def run(*args):
 
 
 def run_process(*args):
-    p = subprocess.run([sys.executable, "-m", "replication", *args], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    p = subprocess.run([sys.executable, "-m", "replication", *args], cwd=ROOT, capture_output=True, text=True,
+                       timeout=600)
     assert "Traceback" not in p.stderr and "Traceback" not in p.stdout
     return p
 
@@ -349,9 +350,11 @@ def test_replicate_output_does_not_depend_on_the_number_of_workers(tmp_path):
     outs = []
     for jobs in ("1", "2"):
         d = tmp_path / f"jobs{jobs}"
-        p = run_process("replicate", "--only", "ch2_comparison,ch3", "--stage", "report", "--out", str(d), "--jobs", jobs)
+        p = run_process("replicate", "--only", "ch2_comparison,ch3", "--stage", "report", "--out", str(d),
+                        "--jobs", jobs)
         assert p.returncode == 0, p.stderr
-        outs.append({p.relative_to(d).as_posix(): p.read_bytes() for p in [d / "REPORT.md", *sorted(d.glob("report/*.md"))]})
+        outs.append({p.relative_to(d).as_posix(): p.read_bytes()
+                     for p in [d / "REPORT.md", *sorted(d.glob("report/*.md"))]})
     assert outs[0] == outs[1] and "report/ch3.md" in outs[0]
 
 
@@ -382,4 +385,5 @@ def test_the_campaign_section_renders_the_counts_it_is_given():
                                               "outcome: exists": 2}}}}
     text = "\n".join(campaign_section(camp))
     assert "| **x: a iff b**: a \\| b | 7 | 6 | 1 | LinearSystem: A = [[1]] (d) |" in text
-    assert "1 statement(s) with a disagreement" in text and "| neutral | planted | 2 | 1: 2 | empty: 2 | exists: 2 |" in text
+    assert "1 statement(s) with a disagreement" in text
+    assert "| neutral | planted | 2 | 1: 2 | empty: 2 | exists: 2 |" in text

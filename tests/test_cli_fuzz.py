@@ -234,7 +234,8 @@ def test_bad_paths_and_arguments_exit_2_with_one_line(tmp_path):
     (tmp_path / "deep.json").write_text("[" * 100000 + "]" * 100000)
     assert_one_line_exit_2(*run_inprocess(["design", "neutral", "--system", str(tmp_path / "deep.json")]), ["deeply"])
     (tmp_path / "deepobj.json").write_text('{"A": ' + "[" * 100000 + "]" * 100000 + "}")
-    assert_one_line_exit_2(*run_inprocess(["design", "neutral", "--system", str(tmp_path / "deepobj.json")]), ["deeply"])
+    assert_one_line_exit_2(*run_inprocess(["design", "neutral", "--system", str(tmp_path / "deepobj.json")]),
+                           ["deeply"])
 
 
 # -------------------------------------------------------- valid inputs, checked answers

@@ -47,7 +47,8 @@ def test_a_small_design_imports_only_what_it_uses(tmp_path, kind):
     f.write_text(json.dumps(data))
     code = ("import sys; from replication.__main__ import main; import io, contextlib\n"
             "for _ in range(2):  # (the second design too: place_poles is looked up again)\n"
-            f"    with contextlib.redirect_stdout(io.StringIO()): rc = main(['design', {kind!r}, '--system', {str(f)!r}])\n"
+            "    with contextlib.redirect_stdout(io.StringIO()): "
+            f"rc = main(['design', {kind!r}, '--system', {str(f)!r}])\n"
             + _loaded(HEAVY) + "; sys.exit(rc)")
     p = _run(code)
     assert p.returncode == 0, p.stderr

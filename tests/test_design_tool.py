@@ -457,7 +457,8 @@ def test_design_does_not_import_sympy_cvxpy_or_scipy_signal_unless_used(tmp_path
     f = tmp_path / "s.json"
     f.write_text(json.dumps(README_NEUTRAL))
     code = ("import sys; from replication.__main__ import main; rc = main(['design', 'neutral', '--system', "
-            f"{str(f)!r}]); print([m for m in ('sympy', 'cvxpy', 'scipy.signal') if m in sys.modules], file=sys.stderr);"
+            f"{str(f)!r}]); "
+            "print([m for m in ('sympy', 'cvxpy', 'scipy.signal') if m in sys.modules], file=sys.stderr);"
             " sys.exit(rc)")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert p.returncode == 0 and p.stderr.strip().splitlines()[-1] == "[]", p.stderr

@@ -49,7 +49,8 @@ def test_default_spectrum_is_the_zoh_image_of_the_continuous_one():
     assert CONTINUOUS.default_poles(2) == linalg.default_poles(2)
 
 
-@pytest.mark.parametrize("poles,match", [([1.0, 0.2], "inside the unit disk"), ([-1.0 + 1e-9, 0.2], "inside the unit disk"),
+@pytest.mark.parametrize("poles,match", [([1.0, 0.2], "inside the unit disk"),
+                                         ([-1.0 + 1e-9, 0.2], "inside the unit disk"),
                                          ([0.5j, -0.5j, 0.1], "2x2"), ([0.5j, 0.3], "conjugate pairs")])
 def test_a_discrete_request_outside_the_open_unit_disk_is_refused(poles, match):
     F, G = np.diag([0.5, 0.2]), np.eye(2)

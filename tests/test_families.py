@@ -28,7 +28,8 @@ def test_a_missing_kind_fails_loudly_naming_the_known_ones():
 
 def test_the_constructions_keep_the_order_the_campaign_seeds_depend_on():
     # the campaign seeds each draw with the construction's index here (CAMPAIGN.json depends on it)
-    assert CONSTRUCTIONS == ("planted", "hidden-stable", "hidden-input", "hidden-mode", "axis", "near-axis", "lmi-gamma")
+    assert CONSTRUCTIONS == ("planted", "hidden-stable", "hidden-input", "hidden-mode", "axis", "near-axis",
+                             "lmi-gamma")
     assert [k for k, f in FAMILIES.items() if f.extra_constructions] == ["lipschitz"]
 
 

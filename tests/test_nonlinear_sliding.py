@@ -170,7 +170,10 @@ def rk4_sign(f, Gam, K, x0, T, h):
     out = [x.copy()]
     F = lambda x: f(0.0, x) + Gam @ np.sign(K @ x)
     for _ in range(int(round(T / h))):
-        k1 = F(x); k2 = F(x + h / 2 * k1); k3 = F(x + h / 2 * k2); k4 = F(x + h * k3)
+        k1 = F(x)
+        k2 = F(x + h / 2 * k1)
+        k3 = F(x + h / 2 * k2)
+        k4 = F(x + h * k3)
         x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         out.append(x.copy())
     return np.array(out)

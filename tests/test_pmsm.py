@@ -260,7 +260,10 @@ def test_nonlinear_loop_against_fine_explicit_reference():
     F = lambda x: model.rhs(0.0, x) + G * np.sign(K @ x)
     xs = [x.copy()]
     for _ in range(int(round(T / h))):
-        k1 = F(x); k2 = F(x + h / 2 * k1); k3 = F(x + h / 2 * k2); k4 = F(x + h * k3)
+        k1 = F(x)
+        k2 = F(x + h / 2 * k1)
+        k3 = F(x + h / 2 * k2)
+        k4 = F(x + h * k3)
         x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         xs.append(x.copy())
     ref = model.signals(np.arange(len(xs)) * h, np.array(xs))

@@ -57,7 +57,8 @@ def theorem1_equations(s, m: dict) -> dict:
     if isinstance(s, DescriptorSystem):  # (6.16)-(6.18)
         return {"(6.16)": [(m["N"], m["P"], s.E), (m["J"], s.C), (-m["P"], s.A)], "(6.17)": [(m["H"],), (-m["P"], s.B)],
                 "(6.18)": [(m["P"], s.E), (m["M"], s.C), (-s.L,)]}
-    out = {"P A - N P - J C": [(m["P"], s.A), (-m["N"], m["P"]), (-m["J"], s.C)], "H = P B": [(m["H"],), (-m["P"], s.B)],
+    out = {"P A - N P - J C": [(m["P"], s.A), (-m["N"], m["P"]), (-m["J"], s.C)],
+           "H = P B": [(m["H"],), (-m["P"], s.B)],
            "P = L - E C": [(m["P"],), (-s.L,), (m["E"], s.C)]}
     if isinstance(s, UnknownInputSystem):  # (4.17)-(4.19), (4.13)
         out["P D = 0"] = [(m["P"], s.D)]

@@ -262,7 +262,8 @@ def test_a_near_axis_fixed_mode_fails_the_lmi_reliably():
 
 @pytest.mark.parametrize("A,C,D,det", [
     ([[2, 2, -2], [2, -2, -1], [0, 0, -1]], [[0, 1, 0], [-2, 0, 1]], [[2, 1], [0, -2], [0, 1]], "-8(s + 1)"),
-    ([[-2, -1], [0, 0]], [[1, 0], [0, 1]], [[0, -1], [-1, 1]], "-1 (a constant: no finite zero at all)"),  # the campaign's
+    # the campaign's
+    ([[-2, -1], [0, 0]], [[1, 0], [0, 1]], [[0, -1], [-1, 1]], "-1 (a constant: no finite zero at all)"),
 ])
 def test_pencil_with_infinite_zeros_is_decided_right(A, C, D, det):
     from replication.systems import UnknownInputSystem

@@ -122,6 +122,7 @@ def test_derivative_jumps_propagate_with_F_on_the_3_4_plant():
 
 def test_neutral_integrator_rejects_singular_E_and_bad_delay():
     with pytest.raises(InvalidSystem, match="E invertible"):
-        simulate_neutral(np.zeros((1, 1)), [[1]], [[0]], [[0]], [[0]], lambda t: [0], lambda t: [1], lambda t: [0], 1, 1)
+        simulate_neutral(np.zeros((1, 1)), [[1]], [[0]], [[0]], [[0]], lambda t: [0], lambda t: [1], lambda t: [0],
+                         1, 1)
     with pytest.raises(InvalidSystem, match="delay"):
         simulate_neutral([[1]], [[1]], [[0]], [[0]], [[0]], lambda t: [0], lambda t: [1], lambda t: [0], 0.0, 1)
