@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
@@ -69,6 +70,21 @@ class _ScaledExact(_LazyExact):
         return val
 
 
+class _BinaryExact(_LazyExact):
+    """The exact values of the doubles themselves (each entry's binary value, not the shortest
+    decimal that rounds to it): the data a file read without ``--exact`` holds.  Exact data
+    that were given (typed with ``--exact``, or sympy matrices) are kept."""
+
+    def __missing__(self, key):
+        if self._given.get(key) is not None:
+            self[key] = self._given[key]
+            return self[key]
+        a = self._floats[key]
+        val = sp.Matrix(a.shape[0], a.shape[1], [sp.Rational(*Fraction(float(x)).as_integer_ratio()) for x in a.flat])
+        self[key] = val
+        return val
+
+
 def _mat(M, name: str, rows: int | None = None, cols: int | None = None, why: str = "n, the size of A"
          ) -> tuple[np.ndarray, sp.Matrix | None]:
     if is_sympy_matrix(M):
@@ -112,6 +128,16 @@ class _SystemMixin:
     def floats(self) -> dict:
         """The system's matrices (floating point) by their thesis letters."""
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("exact", "dt")}
+
+    def as_doubles(self):
+        """The same system with its exact data the binary values of its doubles (a decision
+        escalated to exact arithmetic without ``--exact`` must also hold for them).
+
+        Returns
+        -------
+        system of the same class
+        """
+        return dataclasses.replace(self, exact=_BinaryExact(self.floats, getattr(self.exact, "_given", {})))
 
     @property
     def r(self) -> int:

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 from replication import campaign
 from replication.families import FAMILIES
 from strategies import DrawSource, cases
-from test_cli_fuzz import run_file, system_json
+from test_cli_fuzz import run_file, run_inprocess, system_json
 
 KINDS = campaign.KINDS
 #: which matrices a change of time scale multiplies, per KIND
@@ -132,3 +132,28 @@ def test_the_descriptor_example_scaled_by_powers_of_two_is_designed(tmp_path, ex
              "C": np.hstack([sysj["Cbar"], sysj["W"]]).tolist(), "L": sysj["L"]}
     worst, scale = theorem1_max_residual("descriptor", plant, res["observer"])
     assert worst <= 1e-6 * scale
+
+
+#: integer systems whose data × 2^k (exact in binary) were refused "fails exactly": the escalation to
+#: exact arithmetic read 5 * 2^-31 back as the decimal 2.3283064365386963e-09, a different system
+#: (the planted neutral case in another state basis, C × 2^-31; a planted descriptor case, E, A, B × 2^-35)
+SCALED_REFUSED = [
+    ("neutral", {"E": [[1, 0, 0], [0, 1, 2], [0, 0, 1]], "A": [[-1, 0, 0], [0, -1, -2], [0, 0, 0]],
+                 "Ad": [[0, 2, 5], [0, 0, 0], [0, 0, 0]], "F": [[0, 0, 0], [0, 0, 0], [0, 0, 0]], "B": [[], [], []],
+                 "C": [[0, 2, 5]], "L": [[1, 0, 0], [0, 1, 2]]}, ("C",), -31),
+    ("descriptor", {"E": [[1, 0, 2, 0], [0, 1, 2, 0], [2, 1, 2, 0]],
+                    "A": [[-6, 3, -11, 5], [-4, 2, -8, 4], [0, 2, -1, 0]], "B": [[2], [1], [0]],
+                    "C": [[-1, 1, -1, 1]], "L": [[0, 1, 1, 1], [2, -1, 4, -2]]}, ("E", "A", "B"), -35),
+]
+
+
+@pytest.mark.parametrize("kind, sysj, keys, k", SCALED_REFUSED, ids=["neutral", "descriptor"])
+def test_a_power_of_two_scaling_is_not_refused_for_its_decimal_reading(tmp_path, kind, sysj, keys, k):
+    assert _answer(tmp_path, kind, sysj) == 0
+    scaled = _scale(sysj, keys, 2.0 ** k)
+    assert all(float(repr(x)) == x for v in scaled.values() for row in v for x in row)
+    rc, out, err = run_file(tmp_path, "design", kind, json.dumps(scaled).encode())
+    assert rc == 0, err
+    # with --exact the numbers as typed decide: the shortest decimals are a different exact system
+    rc, _, err = run_inprocess(["design", kind, "--exact", "--system", str(tmp_path / "system.json")])
+    assert rc == 1 and "fails exactly" in err, (rc, err)

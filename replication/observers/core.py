@@ -465,8 +465,10 @@ def _decide(spec, system, part, sk, factor, rtol, exact, options, refuse: bool):
                                     checks={"rank [C; L]": part.rank_CL.describe()})
     lazy = _ExactOnDemand(spec, system, part, options)
     c1 = _solvability_condition(spec, sk, factor, rt, lazy.skeleton() if exact else None)
+    doubles = None if exact else _ExactOnDemand(spec, system.as_doubles(), part, options)
     if not c1.reliable and c1.exact_holds is None and lazy.affordable(sk):
         c1 = _solvability_condition(spec, sk, factor, rt, lazy.skeleton())
+        c1 = _also_for_the_doubles(c1, lambda: _solvability_condition(spec, sk, factor, rt, doubles.skeleton()))
     small = lazy.affordable(sk)
     if refuse:
         _require(spec, system, c1, part, rtol, small)
@@ -479,9 +481,26 @@ def _decide(spec, system, part, sk, factor, rtol, exact, options, refuse: bool):
     c2 = _detectability_condition(spec, F[1][1], G[1], rtol, exact_fg, system.domain)
     if not c2.reliable and c2.exact_holds is None and c1.verdict is not False and lazy.affordable(sk):
         c2 = _detectability_condition(spec, F[1][1], G[1], rtol, lazy.FG(), system.domain)
+        c2 = _also_for_the_doubles(c2, lambda: _detectability_condition(spec, F[1][1], G[1], rtol, doubles.FG(),
+                                                                         system.domain))
     if refuse:
         _require(spec, system, c2, part, rtol, small)
     return [c1, c2], F, G, Sp, Pr
+
+
+def _also_for_the_doubles(cond: Condition, on_doubles) -> Condition:
+    """An escalated exact failure (no ``--exact``) decided the shortest decimals of the doubles,
+    which need not be the numbers typed (5 * 2**-31 is read back as 2.3283064365386963e-09):
+    it proves nothing when the doubles' own binary values satisfy the condition, so then
+    the decision is left open (too close to call; ``--exact`` decides the numbers as typed)."""
+    if cond.exact_holds is not False:
+        return cond
+    alt = on_doubles()
+    if alt.exact_holds is not True:
+        return cond
+    return dataclasses.replace(cond, exact_holds=None, reliable=False,
+                               detail=cond.detail + "; but holds exactly for the binary values of the doubles "
+                                                    "(the decimal reading and the doubles disagree)")
 
 
 class _ExactOnDemand:
