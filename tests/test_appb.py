@@ -5,7 +5,6 @@ by hand, and hypothesis properties of the decompositions checked with tools inde
 the module's own (sympy Matrix algebra, numpy transfer functions at complex points,
 diagonalisability)."""
 import collections
-import time
 
 import numpy as np
 import pytest
@@ -14,13 +13,15 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from replication import claims, linalg
-from replication.claims import ERRATUM, REPRODUCED
 from replication import realisation as rl
+from replication.claims import ERRATUM, REPRODUCED
 from replication.examples import appb
 from replication.examples.appb import decompositions as dclaims
-from replication.examples.appb import draws, facts as appb_facts, minimality as mclaims, printed, substitution
-from replication.tolerances import SILENT_RTOL, STEER_RTOL
+from replication.examples.appb import draws, printed, substitution
+from replication.examples.appb import facts as appb_facts
+from replication.examples.appb import minimality as mclaims
 from replication.observers import luenberger
+from replication.tolerances import SILENT_RTOL, STEER_RTOL
 
 EXPECTED = {
     "appb.observer_requires_minimality": ERRATUM, "appb.gloss": REPRODUCED, "appb.minimal_iff_co": REPRODUCED,
@@ -48,11 +49,10 @@ def teardown_module(module):
 
 
 @pytest.fixture(scope="module")
-def appb_run():
-    t0 = time.perf_counter()
-    res = appb.run()
-    print(f"\n[test_appb] run() took {time.perf_counter() - t0:.2f} s; seeded sample: {res.data['distribution']}")
-    return res, {v.id: v for v in claims.evaluate("appb", res.recomputed)}
+def appb_run(appb_chapter):
+    res = appb_chapter.result  # the session's run (tests/conftest.py), shared with test_counterexamples
+    print(f"\n[test_appb] seeded sample: {res.data['distribution']}")
+    return res, {v.id: v for v in appb_chapter.verdicts}
 
 
 def _decide(claim_id: str, rc) -> str:

@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 
 from replication import campaign
 from replication.families import FAMILIES
+
 from strategies import DrawSource, cases
 from test_cli_fuzz import run_file, run_inprocess, system_json
 
@@ -138,19 +139,39 @@ def test_the_descriptor_example_scaled_by_powers_of_two_is_designed(tmp_path, ex
 #: exact arithmetic read 5 * 2^-31 back as the decimal 2.3283064365386963e-09, a different system
 #: (the planted neutral case in another state basis, C × 2^-31; a planted descriptor case, E, A, B × 2^-35)
 SCALED_REFUSED = [
-    ("neutral", {"E": [[1, 0, 0], [0, 1, 2], [0, 0, 1]], "A": [[-1, 0, 0], [0, -1, -2], [0, 0, 0]],
-                 "Ad": [[0, 2, 5], [0, 0, 0], [0, 0, 0]], "F": [[0, 0, 0], [0, 0, 0], [0, 0, 0]], "B": [[], [], []],
-                 "C": [[0, 2, 5]], "L": [[1, 0, 0], [0, 1, 2]]}, ("C",), -31),
-    ("descriptor", {"E": [[1, 0, 2, 0], [0, 1, 2, 0], [2, 1, 2, 0]],
-                    "A": [[-6, 3, -11, 5], [-4, 2, -8, 4], [0, 2, -1, 0]], "B": [[2], [1], [0]],
-                    "C": [[-1, 1, -1, 1]], "L": [[0, 1, 1, 1], [2, -1, 4, -2]]}, ("E", "A", "B"), -35),
+    (
+        "neutral",
+        {
+            "E": [[1, 0, 0], [0, 1, 2], [0, 0, 1]],
+            "A": [[-1, 0, 0], [0, -1, -2], [0, 0, 0]],
+            "Ad": [[0, 2, 5], [0, 0, 0], [0, 0, 0]],
+            "F": [[0, 0, 0], [0, 0, 0], [0, 0, 0]],
+            "B": [[], [], []],
+            "C": [[0, 2, 5]],
+            "L": [[1, 0, 0], [0, 1, 2]],
+        },
+        ("C",),
+        -31,
+    ),
+    (
+        "descriptor",
+        {
+            "E": [[1, 0, 2, 0], [0, 1, 2, 0], [2, 1, 2, 0]],
+            "A": [[-6, 3, -11, 5], [-4, 2, -8, 4], [0, 2, -1, 0]],
+            "B": [[2], [1], [0]],
+            "C": [[-1, 1, -1, 1]],
+            "L": [[0, 1, 1, 1], [2, -1, 4, -2]],
+        },
+        ("E", "A", "B"),
+        -35,
+    ),
 ]
 
 
 @pytest.mark.parametrize("kind, sysj, keys, k", SCALED_REFUSED, ids=["neutral", "descriptor"])
 def test_a_power_of_two_scaling_is_not_refused_for_its_decimal_reading(tmp_path, kind, sysj, keys, k):
     assert _answer(tmp_path, kind, sysj) == 0
-    scaled = _scale(sysj, keys, 2.0 ** k)
+    scaled = _scale(sysj, keys, 2.0**k)
     assert all(float(repr(x)) == x for v in scaled.values() for row in v for x in row)
     rc, out, err = run_file(tmp_path, "design", kind, json.dumps(scaled).encode())
     assert rc == 0, err
